@@ -187,6 +187,9 @@ class RadixHeap {
     nonEmpty_ = 0;
   }
   bool empty() const { return size_ == 0; }
+  // The item the next pop returns when no push comes first, or nullptr when
+  // that needs a redistribution (used only for prefetching).
+  const uint64_t* peekCheap() const { return b_[0].empty() ? nullptr : &b_[0].back(); }
   void push(uint32_t key, int32_t value) {
     const int b = bucket(key);
     b_[b].push_back((uint64_t(key) << 32) | uint32_t(value));
@@ -422,6 +425,13 @@ struct SlotHead {
   int32_t pad;
 };
 
+// A frontier slot is its head followed by the parent's ring of h-1 ancestor
+// costs, in whole 64-byte lines: for the paper's h = 10 that is 16 + 36 bytes,
+// one cache line per push and per pop.
+struct alignas(64) SlotLine {
+  unsigned char bytes[64];
+};
+
 OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>& seeds,
                                    const GrowthParams& gp, RegionSink* sink,
                                    const Ownership* hideAgainst) {
@@ -451,12 +461,19 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
 
   const int h = gp.hops;
   const int R = h - 1;  // ancestor costs kept per frontier slot
-  std::vector<SlotHead> head;
-  std::vector<float> rings;
+  const size_t lps = (sizeof(SlotHead) + sizeof(float) * size_t(R) + 63) / 64;  // lines per slot
+  std::vector<SlotLine> slots;
   std::vector<int32_t> freeSlots;
-  head.reserve(4096);
-  rings.reserve(4096 * size_t(std::max(R, 1)));
+  slots.reserve(4096 * lps);
   freeSlots.reserve(4096);
+  auto slotBytes = [&](int32_t s) { return slots[size_t(s) * lps].bytes; };
+  auto readHead = [&](int32_t s) {
+    SlotHead hd;
+    std::memcpy(&hd, slotBytes(s), sizeof hd);
+    return hd;
+  };
+  auto writeHead = [&](int32_t s, const SlotHead& hd) { std::memcpy(slotBytes(s), &hd, sizeof hd); };
+  auto ringOf = [&](int32_t s) { return slotBytes(s) + sizeof(SlotHead); };
   std::vector<int32_t> members;
   members.reserve(std::min<size_t>(N, size_t(1) << 20));
   RadixHeap heap;
@@ -473,9 +490,8 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
       freeSlots.pop_back();
       return s;
     }
-    const int32_t s = int32_t(head.size());
-    head.push_back(SlotHead{});
-    rings.resize(rings.size() + size_t(R));
+    const int32_t s = int32_t(slots.size() / lps);
+    slots.resize(slots.size() + lps);
     return s;
   };
 
@@ -503,10 +519,10 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     members.clear();
     heap.clear();
     freeSlots.clear();
-    for (int32_t s = int32_t(head.size()) - 1; s >= 0; --s) freeSlots.push_back(s);
+    for (int32_t s = int32_t(slots.size() / lps) - 1; s >= 0; --s) freeSlots.push_back(s);
     {
       const int32_t s = takeSlot();
-      head[size_t(s)] = SlotHead{sq, so, 0, 0};
+      writeHead(s, SlotHead{sq, so, 0, 0});
       heap.push(0u, s);
     }
     bool haveT = false;
@@ -521,7 +537,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
       const uint64_t top = heap.pop();
       const int32_t slot = int32_t(uint32_t(top));
       const float C = bitsFloat(uint32_t(top >> 32));
-      const SlotHead hu = head[size_t(slot)];
+      const SlotHead hu = readHead(slot);
       members.push_back(hu.orig);
       const int dv = hu.depth < h ? hu.depth + 1 : h;
       // A = the node h hops back along a child's path (cost(A) = costA); the
@@ -533,8 +549,8 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
         for (int j = 0; j < R; ++j) ru[j] = 0.0f;
         costA = 0.0f;
       } else {
-        const float* rp = &rings[size_t(slot) * size_t(R)];
-        costA = rp[R - 1];
+        const unsigned char* rp = ringOf(slot);
+        std::memcpy(&costA, rp + sizeof(float) * size_t(R - 1), sizeof(float));
         ru[0] = C;
         if (R == 9)
           std::memcpy(ru + 1, rp, sizeof(float) * 8);
@@ -542,6 +558,13 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
           std::memcpy(ru + 1, rp, sizeof(float) * size_t(R - 1));
       }
       freeSlots.push_back(slot);
+      if (const uint64_t* nx = heap.peekCheap()) {
+        // Warm the colour rows of the pixel popped next (no effect on results).
+        const int32_t nq = readHead(int32_t(uint32_t(*nx))).q;
+        __builtin_prefetch(&col[size_t(nq - Wp)]);
+        __builtin_prefetch(&col[size_t(nq)]);
+        __builtin_prefetch(&col[size_t(nq + Wp)]);
+      }
       // Lines 9-19: relax the 8 neighbours.
       for (int j = 0; j < 8; ++j) {
         const int32_t v = hu.q + poffs[j];
@@ -562,11 +585,11 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
           if (!grow) continue;
         }
         const int32_t s = takeSlot();
-        head[size_t(s)] = SlotHead{v, hu.orig + ooffs[j], dv, 0};
+        writeHead(s, SlotHead{v, hu.orig + ooffs[j], dv, 0});
         if (R == 9)
-          std::memcpy(&rings[size_t(s) * 9], ru, sizeof(float) * 9);
+          std::memcpy(ringOf(s), ru, sizeof(float) * 9);
         else if (R > 0)
-          std::memcpy(&rings[size_t(s) * size_t(R)], ru, sizeof(float) * size_t(R));
+          std::memcpy(ringOf(s), ru, sizeof(float) * size_t(R));
         heap.push(floatBits(alt), s);
       }
     }
