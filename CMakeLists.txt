@@ -59,6 +59,14 @@ if(WT_FUZZ OR WT_SANITIZE)
     COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
 endif()
 
+# Native builds grow overlapping-region lanes on threads (growth-threads);
+# the wasm module is single-threaded and runs the lanes one after another.
+if(NOT EMSCRIPTEN)
+  find_package(Threads REQUIRED)
+  target_link_libraries(wt_engine PUBLIC Threads::Threads)
+  target_compile_definitions(wt_engine PRIVATE WT_HAVE_THREADS=1)
+endif()
+
 file(GLOB WT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/cli/*.cpp)
 
 if(EMSCRIPTEN)

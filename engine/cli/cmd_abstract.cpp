@@ -186,7 +186,7 @@ CommandRegistration abstractCmd(
       {"svg", true, "also write the rdp/fourier shapes as SVG"},
       {"regions-overlay", true, "write the photo with region boundaries (white) and seeds (red)"},
       {"json", false, "print seeds, region counts, pixels visited and timings as JSON"}},
-     {"limits", "regiongrowth"},
+     {"limits", "regiongrowth", "threads"},
      runAbstract});
 
 }  // namespace

@@ -34,8 +34,8 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",    "slic",
-                                          "quickshift", "regiongrowth", "limits"};
+const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",     "slic",
+                                          "quickshift", "regiongrowth", "limits", "threads"};
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;

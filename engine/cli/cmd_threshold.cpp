@@ -52,9 +52,9 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-const std::vector<std::string> kGroups = {"segment", "meanshift", "fh", "slic", "quickshift",
-                                          "regiongrowth", "limits", "energy", "anneal", "post",
-                                          "trace"};
+const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",     "slic",
+                                          "quickshift", "regiongrowth", "limits", "energy",
+                                          "anneal",     "post",         "trace",  "threads"};
 
 Result<IntImage> loadIntMap(const std::string& path, const DecodeLimits& limits) {
   auto bytes = readFileBytes(path);
@@ -238,7 +238,8 @@ Status runThreshold(const Args& a) {
     auto s = splitByFeatures(labels, features);
     if (!s) return s.status();
     labels = s.take();
-    WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params, "the feature-split segmentation"));
+    WT_RETURN_IF_ERROR(
+        checkRegionLimit(labels.numRegions, params, "the feature-split segmentation"));
   }
   auto graphR = buildRegionGraph(labels, photo, haveFeatures ? &features : nullptr);
   if (!graphR) return graphR.status();

@@ -105,6 +105,13 @@ const std::vector<ParamSpec> kParams = {
    "modal colours, RDP-simplified or Fourier-smoothed boundaries, per-region black and white, or a reference palette.",
    "regiongrowth", "modal,rdp,fourier,bw,palette"},
 
+  // ---- threads (native CLI only; not shown in the web page, whose wasm is
+  // single-threaded) -------------------------------------------------------------
+  {"growth-threads", T::Int, 1, 1, 64, 1, "Growth threads",
+   "Overlapping region growth splits its regions into this many independent lanes, grown on as "
+   "many threads (the native CLI; wasm runs them one after another). The picture is the same for "
+   "every value; only the work counters of the report change.", "threads", ""},
+
   // ---- artistic thresholding energy (Xu & Kaplan section 3) ------------------
   {"w-col", T::Float, 1, 0, 10, 0.05, "Colour weight",
    "Weight of C_col: match each region's luminance.", "energy", ""},

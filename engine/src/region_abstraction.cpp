@@ -116,21 +116,32 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   const bool shapesStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
   t = Clock::now();
   Ownership ownership(photo.width, photo.height);
-  std::unique_ptr<ShapeTracer> tracer;
-  std::vector<RegionSink*> sinks = {&ownership};
-  if (shapesStyle) {
-    tracer = std::make_unique<ShapeTracer>(photo);
-    sinks.push_back(tracer.get());
-  }
-  SinkList sink(sinks);
+  // One contour tracer per lane (growOwnedRegions); their shapes are merged
+  // back into region id order below.
+  std::vector<std::unique_ptr<ShapeTracer>> tracers;
+  const int lanes = params.getInt("growth-threads");
+  if (shapesStyle)
+    for (int l = 0; l < lanes; ++l) tracers.push_back(std::make_unique<ShapeTracer>(photo));
+  LaneSinkFactory laneSink = nullptr;
+  if (shapesStyle) laneSink = [&](int l) -> RegionSink* { return tracers[size_t(l)].get(); };
   // The shape styles draw every original region, so they need every region
   // in full; the others only need the ownership map, and regions that
   // provably own no pixel may stop early (exact, see growRegions).
   GrowthParams gp = growthParamsFrom(params);
   if (shapesStyle && gp.mode == GrowthMode::Fast) gp.mode = GrowthMode::Full;
-  auto regions = growRegions(lab, a.seeds.seeds, gp, &sink, &ownership);
+  auto regions = growOwnedRegions(lab, a.seeds.seeds, gp, lanes, ownership, laneSink);
   if (!regions) return regions.status();
   a.regions = regions.take();
+  std::vector<RegionShape> shapes;
+  for (auto& tr : tracers) {
+    shapes.insert(shapes.end(), std::make_move_iterator(tr->shapes.begin()),
+                  std::make_move_iterator(tr->shapes.end()));
+    tr.reset();
+  }
+  // Each lane's shapes are in id order; a stable sort by region restores the
+  // one-lane order (a region's own shapes keep their order).
+  std::stable_sort(shapes.begin(), shapes.end(),
+                   [](const RegionShape& x, const RegionShape& y) { return x.region < y.region; });
   a.timings.growth = msSince(t);
 
   // 3.3 Flattening.
@@ -141,11 +152,16 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
 
   const size_t N = photo.size();
   // Growth: 2-byte stamp + 16-byte colour per (padded) pixel, plus the
-  // frontier slot pool (small); ownership 16 bytes, flattening 4 + 4.
+  // frontier slot pool (small), per lane; ownership 16 bytes (one map per
+  // lane plus the merged one when there are lanes), contour tracing 12 per
+  // lane, flattening 4 + 4.
   const int64_t Np = int64_t(photo.width + 2) * int64_t(photo.height + 2);
-  a.scratchBytes =
-      (gp.mode == GrowthMode::Reference ? int64_t(N) * (32 + 4 * (gp.hops - 1)) : Np * (2 + 16)) +
-      int64_t(N) * (16 + 8) + (shapesStyle ? int64_t(N) * 12 : 0);
+  const int64_t used = std::max<int64_t>(
+      1, std::min<int64_t>(lanes, int64_t(std::max<size_t>(a.seeds.seeds.size(), 1))));
+  a.scratchBytes = used * (gp.mode == GrowthMode::Reference ? int64_t(N) * (32 + 4 * (gp.hops - 1))
+                                                            : Np * (2 + 16)) +
+                   (used > 1 ? used + 1 : 1) * int64_t(N) * 16 + int64_t(N) * 8 +
+                   (shapesStyle ? used * int64_t(N) * 12 : 0);
 
   // 3.3 Rendering / section 4 styles.
   switch (style) {
@@ -174,7 +190,7 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
       std::vector<uint8_t> seen(size_t(a.regions.numRegions()), 0);
       for (int32_t o : owner)
         if (o >= 0) seen[size_t(o)] = 1;
-      a.shapes = std::move(tracer->shapes);
+      a.shapes = std::move(shapes);
       for (auto& s : a.shapes)
         if (seen[size_t(s.region)]) s.colour = visible[size_t(s.region)];
       if (style == AbstractStyle::Rdp)
@@ -200,7 +216,8 @@ Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& 
   auto seeds = placeSeeds(lab, seedParamsFrom(params));
   if (!seeds) return seeds.status();
   Ownership own(photo.width, photo.height);
-  auto regions = growRegions(lab, seeds.value().seeds, growthParamsFrom(params), &own, &own);
+  auto regions = growOwnedRegions(lab, seeds.value().seeds, growthParamsFrom(params),
+                                  params.getInt("growth-threads"), own);
   if (!regions) return regions.status();
   FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
   return std::move(flat.labels);

@@ -9,6 +9,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <new>
+#if WT_HAVE_THREADS
+#include <atomic>
+#include <thread>
+#endif
 
 #include "wholetone/blur.h"
 
@@ -472,7 +478,9 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     std::memcpy(&hd, slotBytes(s), sizeof hd);
     return hd;
   };
-  auto writeHead = [&](int32_t s, const SlotHead& hd) { std::memcpy(slotBytes(s), &hd, sizeof hd); };
+  auto writeHead = [&](int32_t s, const SlotHead& hd) {
+    std::memcpy(slotBytes(s), &hd, sizeof hd);
+  };
   auto ringOf = [&](int32_t s) { return slotBytes(s) + sizeof(SlotHead); };
   std::vector<int32_t> members;
   members.reserve(std::min<size_t>(N, size_t(1) << 20));
@@ -654,6 +662,131 @@ std::vector<int32_t> assignOwnership(const RegionCollector& regions, int width, 
   for (int r = 0; r < regions.numRegions(); ++r)
     own.onRegion(r, regions.begin(r), size_t(regions.size(r)), regions.capped[size_t(r)] != 0);
   return own.owner();
+}
+
+void Ownership::merge(const Ownership& other) {
+  const size_t N = owner_.size();
+  if (other.owner_.size() != N) return;  // different images: nothing comparable
+  const int64_t top = int64_t(N) + 1;
+  for (size_t p = 0; p < N; ++p) {
+    const int32_t id = other.owner_[p];
+    if (id < 0) continue;
+    const int64_t sz = other.ownerSize_[p];
+    if (sz < ownerSize_[p] || (sz == ownerSize_[p] && id < owner_[p])) {
+      sizeCount_[size_t(std::min(ownerSize_[p], top))]--;
+      sizeCount_[size_t(std::min(sz, top))]++;
+      ownerSize_[p] = sz;
+      owner_[p] = id;
+    }
+  }
+  while (largest_ > 0 && sizeCount_[size_t(largest_)] == 0) --largest_;
+}
+
+// ============================================================================
+// 3.2 + 3.3 in lanes (see growOwnedRegions in the header)
+// ============================================================================
+
+namespace {
+
+// One lane: its regions' global ids are lane, lane + lanes, ...; the lane's
+// Ownership and the optional extra sink see global ids.
+class LaneSink : public RegionSink {
+ public:
+  LaneSink(int lane, int lanes, int width, int height, RegionSink* extra)
+      : own(width, height), lane_(lane), lanes_(lanes), extra_(extra) {}
+  void onRegion(int local, const int32_t* m, size_t n, bool capped) override {
+    const int id = lane_ + lanes_ * local;
+    own.onRegion(id, m, n, capped);
+    if (extra_) extra_->onRegion(id, m, n, capped);
+  }
+  Ownership own;
+
+ private:
+  int lane_, lanes_;
+  RegionSink* extra_;
+};
+
+}  // namespace
+
+Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vector<Seed>& seeds,
+                                            const GrowthParams& gp, int lanes, Ownership& ownership,
+                                            const LaneSinkFactory& laneSink) {
+  WT_RETURN_IF_ERROR(checkGrowthInput(lab, seeds, gp));
+  if (lanes < 1 || lanes > 64) return invalidArgument("growth-threads must be in [1, 64]");
+  lanes = int(std::min<size_t>(size_t(lanes), std::max<size_t>(seeds.size(), 1)));
+  if (lanes == 1) {
+    RegionSink* extra = laneSink ? laneSink(0) : nullptr;
+    std::vector<RegionSink*> sinks = {&ownership};
+    if (extra) sinks.push_back(extra);
+    SinkList sink(sinks);
+    return growRegions(lab, seeds, gp, &sink, &ownership);
+  }
+
+  struct Lane {
+    std::vector<Seed> seeds;
+    std::unique_ptr<LaneSink> sink;
+    Result<OverlappingRegions> result{OverlappingRegions{}};
+  };
+  std::vector<Lane> lane(static_cast<size_t>(lanes));
+  for (int l = 0; l < lanes; ++l) {
+    for (size_t r = size_t(l); r < seeds.size(); r += size_t(lanes))
+      lane[size_t(l)].seeds.push_back(seeds[r]);
+    lane[size_t(l)].sink = std::make_unique<LaneSink>(l, lanes, lab.width, lab.height,
+                                                      laneSink ? laneSink(l) : nullptr);
+  }
+  auto runLane = [&](int l) {
+    Lane& ln = lane[size_t(l)];
+    try {
+      ln.result = growRegions(lab, ln.seeds, gp, ln.sink.get(), &ln.sink->own);
+    } catch (const std::bad_alloc&) {
+      ln.result = tooLarge("region growth ran out of memory (try fewer growth threads)");
+    }
+  };
+#if WT_HAVE_THREADS
+  {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const int nThreads = int(std::min<unsigned>(unsigned(lanes), hw));
+    std::atomic<int> next{0};
+    auto work = [&]() {
+      for (int l; (l = next.fetch_add(1)) < lanes;) runLane(l);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nThreads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+  }
+#else
+  for (int l = 0; l < lanes; ++l) runLane(l);
+#endif
+
+  OverlappingRegions out;
+  out.width = lab.width;
+  out.height = lab.height;
+  out.seeds = seeds;
+  const size_t n = seeds.size();
+  out.sizes.assign(n, 0);
+  out.baseline.assign(n, -1.0f);
+  out.capped.assign(n, 0);
+  out.hidden.assign(n, 0);
+  for (int l = 0; l < lanes; ++l) {
+    Lane& ln = lane[size_t(l)];
+    if (!ln.result) return ln.result.status();
+    const OverlappingRegions& o = ln.result.value();
+    for (size_t i = 0; i < o.sizes.size(); ++i) {
+      const size_t r = size_t(l) + size_t(lanes) * i;
+      out.sizes[r] = o.sizes[i];
+      out.baseline[r] = o.baseline[i];
+      out.capped[r] = o.capped[i];
+      out.hidden[r] = o.hidden[i];
+    }
+    out.numCapped += o.numCapped;
+    out.numHidden += o.numHidden;
+    out.visited += o.visited;
+    out.touched += o.touched;
+    ownership.merge(ln.sink->own);
+    ln.sink.reset();  // the lane's map is no longer needed
+  }
+  return out;
 }
 
 FlatRegions flattenRegions(const std::vector<int32_t>& owner, int width, int height) {

@@ -89,6 +89,31 @@ test('abstract: same result as the native CLI (determinism across targets)', (t)
   assert.equal(r.svg, readFileSync(svg, 'utf8'));
 });
 
+test('abstract: growth-threads splits the work, not the result (native threads = wasm lanes)', (t) => {
+  // The native CLI grows 3 lanes on threads; wasm runs them one after another.
+  // Same picture as one lane, and the same work counters on both targets.
+  const dir = mkdtempSync(path.join(tmpdir(), 'wt-lanes-'));
+  t.after(() => rmSync(dir, { recursive: true, force: true }));
+  // Chelsea at 150x100: 125 regions, most of them hidden (stopped early).
+  const photo = path.join(dir, 'chelsea-150.png'), out = path.join(dir, 'lanes.png');
+  const rs = runCli('native', ['resize', path.join(root, 'web/samples/chelsea.png'), '150x100', '-o', photo]);
+  assert.equal(rs.status, 0, rs.stderr.toString());
+  const cli = runCli('native', ['abstract', photo, '--growth-threads', '3', '-o', out, '--json']);
+  assert.equal(cli.status, 0, cli.stderr.toString());
+  const rep = JSON.parse(cli.stdout.toString());
+  const bytes = readFileSync(photo);
+  const three = M.abstract(bytes, 'modal', { 'growth-threads': 3 });
+  const one = M.abstract(bytes, 'modal', {});
+  assert.deepEqual(pngPixels(readFileSync(out)), three.pixels);
+  assert.deepEqual(three.pixels, one.pixels, 'the lanes do not change the picture');
+  assert.equal(three.report.pixelsVisited, rep.pixelsVisited);
+  assert.equal(three.report.hiddenRegions, rep.regions.hiddenRegions);
+  assert.ok(one.report.hiddenRegions > 0, 'the early stop is exercised');
+  assert.ok(three.report.pixelsVisited >= one.report.pixelsVisited, 'lanes stop hidden regions later');
+  assert.throws(() => M.abstract(small, 'modal', { 'growth-threads': 0 }),
+    (e) => e instanceof Error && /growth-threads/.test(e.message));
+});
+
 test('abstract: RGBA input, session photo, style from values', () => {
   const img = M.decodeImage(small);
   const a = M.abstract({ pixels: img.pixels, width: 64, height: 43 }, null, { style: 'bw' });

@@ -239,3 +239,107 @@ TEST_CASE("exact growth: the pipeline gives the reference result in every mode",
   REQUIRE(sb.isOk());
   CHECK(sa.value().labels == sb.value().labels);
 }
+
+// Lanes (growOwnedRegions): regions dealt into interleaved lanes, each with
+// its own Ownership and early stop, merged by (size, id). The merged map must
+// equal the one-lane map for every lane count, in every mode, with and without
+// the budget (where capped regions tie on size and the lower id must win).
+namespace {
+
+std::vector<int32_t> ownedByLanes(const LabImage& lab, const std::vector<Seed>& seeds,
+                                  GrowthParams gp, int lanes, OverlappingRegions* out = nullptr) {
+  Ownership own(lab.width, lab.height);
+  auto r = growOwnedRegions(lab, seeds, gp, lanes, own);
+  REQUIRE(r.isOk());
+  if (out) *out = r.take();
+  return own.owner();
+}
+
+}  // namespace
+
+TEST_CASE("lanes: every lane count gives the one-lane ownership", "[regiongrowth][exact][lanes]") {
+  for (int kind = 0; kind < 4; ++kind) {
+    INFO("synthetic kind " << kind);
+    LabImage lab = toLab(synthetic(61, 47, kind));
+    std::vector<Seed> seeds = seedsOf(lab);
+    for (int y = 3; y < 47; y += 11)
+      for (int x = 2; x < 61; x += 13) {
+        Seed s;
+        s.x = x;
+        s.y = y;
+        seeds.push_back(s);
+      }
+    for (int64_t budget : {int64_t(0), int64_t(150)}) {
+      for (GrowthMode mode : {GrowthMode::Fast, GrowthMode::Full}) {
+        GrowthParams gp;
+        gp.k = kind == 3 ? 3.0 : 100.0;
+        gp.budget = budget;
+        gp.mode = mode;
+        INFO("budget " << budget << " mode " << int(mode));
+        OverlappingRegions one;
+        const std::vector<int32_t> ref = ownedByLanes(lab, seeds, gp, 1, &one);
+        for (int lanes : {2, 3, 7, 64}) {
+          INFO("lanes " << lanes);
+          OverlappingRegions many;
+          CHECK(ownedByLanes(lab, seeds, gp, lanes, &many) == ref);
+          CHECK(many.numRegions() == one.numRegions());
+          // Regions that are not hidden have the same exact size and T.
+          for (int r = 0; r < one.numRegions(); ++r)
+            if (!one.hidden[size_t(r)] && !many.hidden[size_t(r)]) {
+              CHECK(many.sizes[size_t(r)] == one.sizes[size_t(r)]);
+              CHECK(many.baseline[size_t(r)] == one.baseline[size_t(r)]);
+            }
+          if (mode == GrowthMode::Full) CHECK(many.visited == one.visited);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("lanes: the pipeline's pictures do not depend on growth-threads",
+          "[regiongrowth][exact][lanes][photos]") {
+  WT_REQUIRE_SHARED_DATA(dir);
+  auto img = loadImageFile(dir + "/bsds_253027.jpg");
+  REQUIRE(img.isOk());
+  const ImageRGBA8 photo =
+      wt::test::resized(img.value(), img.value().width / 4, img.value().height / 4);
+  ParamSet one, three;
+  REQUIRE(three.set("growth-threads", 3).isOk());
+  for (AbstractStyle st : {AbstractStyle::Modal, AbstractStyle::Rdp, AbstractStyle::Fourier}) {
+    INFO(abstractStyleName(st));
+    auto a = abstractImage(photo, one, &st);
+    auto b = abstractImage(photo, three, &st);
+    REQUIRE(a.isOk());
+    REQUIRE(b.isOk());
+    CHECK(b.value().image.pixels == a.value().image.pixels);
+    CHECK(b.value().flat.labels.labels == a.value().flat.labels.labels);
+    REQUIRE(b.value().shapes.size() == a.value().shapes.size());
+    for (size_t i = 0; i < a.value().shapes.size(); ++i) {
+      CHECK(b.value().shapes[i].region == a.value().shapes[i].region);
+      CHECK(b.value().shapes[i].area == a.value().shapes[i].area);
+      CHECK(b.value().shapes[i].colour.r == a.value().shapes[i].colour.r);
+      CHECK(b.value().shapes[i].colour.g == a.value().shapes[i].colour.g);
+      CHECK(b.value().shapes[i].colour.b == a.value().shapes[i].colour.b);
+      CHECK(b.value().shapes[i].contours.size() == a.value().shapes[i].contours.size());
+    }
+  }
+  auto sa = segmentRegionGrowth(photo, one);
+  auto sb = segmentRegionGrowth(photo, three);
+  REQUIRE(sa.isOk());
+  REQUIRE(sb.isOk());
+  CHECK(sb.value().labels == sa.value().labels);
+}
+
+TEST_CASE("lanes: a lane count out of range is refused", "[regiongrowth][lanes][bad]") {
+  LabImage lab = toLab(synthetic(20, 20, 1));
+  std::vector<Seed> seeds = seedsOf(lab);
+  Ownership own(lab.width, lab.height);
+  for (int lanes : {0, -1, 65}) {
+    auto r = growOwnedRegions(lab, seeds, GrowthParams{}, lanes, own);
+    REQUIRE(!r.isOk());
+    CHECK(r.status().message().find("growth-threads") != std::string::npos);
+  }
+  ParamSet p;
+  CHECK(!p.set("growth-threads", 0).isOk());
+  CHECK(!p.set("growth-threads", 65).isOk());
+}

@@ -66,6 +66,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -247,6 +248,10 @@ class Ownership : public RegionSink {
   // counts as count + 1), or W*H + 1 while some pixel has no owner. Never
   // increases. Kept by a histogram of owner sizes: O(1) amortised.
   int64_t largestOwnerSize() const { return largest_; }
+  // Takes every pixel that `other` owns with a smaller (size, id) than this
+  // map: the minimum of two maps built from disjoint sets of regions, as if
+  // one map had seen both sets (see growOwnedRegions).
+  void merge(const Ownership& other);
 
  private:
   std::vector<int32_t> owner_;
@@ -255,6 +260,32 @@ class Ownership : public RegionSink {
   int64_t largest_ = 0;
 };
 std::vector<int32_t> assignOwnership(const RegionCollector& regions, int width, int height);
+
+// ---- 3.2 + 3.3 in lanes: growth and ownership on several threads -------------------
+//
+// Algorithm 1 grows each region from its own seed, independently of the
+// others, and the ownership map is a per-pixel minimum over (size, id). So the
+// regions can be dealt into `lanes` interleaved lanes (region r goes to lane
+// r % lanes); each lane grows its regions in id order into an Ownership of its
+// own (with GrowthMode::Fast, the exact early stop above, against that lane's
+// map), and the lanes' maps merge by (size, id). The merged map, and so the
+// flattened regions and every picture, is the same for every lanes value.
+// Only the work counters change: a lane sees fewer regions, so its largest
+// owner shrinks later and its hidden regions stop later (measured on the
+// 481x321 tiger: +6% pixels visited with 2 lanes, +16% with 8).
+//
+// Lanes run on min(lanes, hardware threads) threads in builds with threads
+// (the native CLI and library); the wasm module runs them one after another,
+// with the same result and the same counters. `laneSink` (optional) gives each
+// lane an extra sink, called from that lane's thread with global region ids in
+// increasing order. `ownership` receives the merged map.
+// Errors: as growRegions; an allocation failure inside a lane is returned as
+// a status, never thrown across a thread.
+using LaneSinkFactory = std::function<RegionSink*(int lane)>;
+Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vector<Seed>& seeds,
+                                            const GrowthParams& params, int lanes,
+                                            Ownership& ownership,
+                                            const LaneSinkFactory& laneSink = nullptr);
 
 struct FlatRegions {
   LabelImage labels;                  // dense ids 0..N-1 in raster order, 4-connected
