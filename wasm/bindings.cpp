@@ -52,9 +52,8 @@ auto guarded(F&& f) -> decltype(f()) {
 }
 
 std::vector<uint8_t> bytesFromJs(const val& data) {
-  if (!data.instanceof(val::global("Uint8Array")) &&
-      !data.instanceof(val::global("Uint8ClampedArray")) &&
-      !data.instanceof(val::global("Array")))
+  if (!data.instanceof (val::global("Uint8Array")) && !data.instanceof
+      (val::global("Uint8ClampedArray")) && !data.instanceof (val::global("Array")))
     throwJsError("expected a Uint8Array of bytes");
   return emscripten::convertJSArrayToNumberVector<uint8_t>(data);
 }
@@ -168,8 +167,9 @@ val progressToJs(const wt::Progress& p) {
   o.set("visits", double(p.visits));
   o.set("sinceBest", double(p.sinceBest));
   o.set("run", p.run);
-  o.set("phase", p.phase == wt::AnnealPhase::Anneal ? "anneal"
-                 : p.phase == wt::AnnealPhase::Polish ? "polish" : "done");
+  o.set("phase", p.phase == wt::AnnealPhase::Anneal   ? "anneal"
+                 : p.phase == wt::AnnealPhase::Polish ? "polish"
+                                                      : "done");
   o.set("done", p.done);
   return o;
 }
@@ -196,7 +196,7 @@ int intArg(const val& v, const char* what) {
 }
 
 // ---- region-growth abstraction (GI 2020; region_growth.h) ----------------
-// abstract(photo, style, values, reference) -> {width, height, pixels, png,
+// abstract(photo, style, values, reference, onProgress) -> {width, height, pixels, png,
 // svg, report}: abstractImage over a ParamSet of registry defaults plus
 // `values` ({name: number | string | boolean}, validated all or nothing).
 // style: a name (modal|rdp|fourier|bw|palette) or null for values.style.
@@ -231,9 +231,9 @@ void paramsFromJs(const val& values, wt::ParamSet& params) {
 wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std::string& what) {
   wt::DecodeLimits limits;
   limits.maxPixels = int64_t(params.get("max-pixels"));
-  if (img.instanceof(val::global("Uint8Array")) || img.instanceof(val::global("ArrayBuffer"))) {
+  if (img.instanceof (val::global("Uint8Array")) || img.instanceof (val::global("ArrayBuffer"))) {
     std::vector<uint8_t> bytes = bytesFromJs(
-        img.instanceof(val::global("ArrayBuffer")) ? val::global("Uint8Array").new_(img) : img);
+        img.instanceof (val::global("ArrayBuffer")) ? val::global("Uint8Array").new_(img) : img);
     auto decoded = wt::decodeImage(bytes.data(), bytes.size(), limits);
     if (!decoded) throwJsError(what + ": " + decoded.status().message());
     return decoded.take();
@@ -257,7 +257,7 @@ wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std
 }
 
 val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val& values,
-                    const val& reference) {
+                    const val& reference, const val& onProgress = val::undefined()) {
   wt::ParamSet params;
   paramsFromJs(values, params);
   std::string styleName = params.getChoice("style");
@@ -279,7 +279,14 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
     palette = pal.take();
     paletteMs = emscripten_get_now() - t0;
   }
-  auto result = wt::abstractImage(photo, params, &style.value(), &palette);
+  // Growth progress to JS (regions grown, of all), from inside the one call:
+  // the worker posts it to the page while the call goes on.
+  wt::GrowthProgress progress = nullptr;
+  if (onProgress.typeOf().as<std::string>() == "function")
+    progress = [&onProgress](int done, int total) { onProgress(done, total); };
+  else if (!onProgress.isUndefined() && !onProgress.isNull())
+    throwJsError("abstract: the progress callback must be a function");
+  auto result = wt::abstractImage(photo, params, &style.value(), &palette, progress);
   throwIfError(result.status());
   const wt::Abstraction& a = result.value();
   const bool shapes =
@@ -322,12 +329,13 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
   return o;
 }
 
-val abstractFree(const val& photo, const val& style, const val& values, const val& reference) {
+val abstractFree(const val& photo, const val& style, const val& values, const val& reference,
+                 const val& onProgress) {
   return guarded([&] {
     wt::ParamSet params;
     paramsFromJs(values, params);
     wt::ImageRGBA8 img = imageFromJs(photo, params, "photo");
-    return abstractionToJs(img, style, values, reference);
+    return abstractionToJs(img, style, values, reference, onProgress);
   });
 }
 
@@ -484,10 +492,14 @@ class SessionJs {
       if (!s_.hasImage()) throwJsError("no photo loaded");
       if (view == "original") return copyOut(s_.photo().pixels);
       if (!s_.isSegmented()) throwJsError("the photo is not segmented yet");
-      if (view == "result") s_.renderResult(frame_);
-      else if (view == "segments") s_.renderSegments(frame_);
-      else if (view == "mean") s_.renderMeanColours(frame_);
-      else throwJsError("unknown view '" + view + "'");
+      if (view == "result")
+        s_.renderResult(frame_);
+      else if (view == "segments")
+        s_.renderSegments(frame_);
+      else if (view == "mean")
+        s_.renderMeanColours(frame_);
+      else
+        throwJsError("unknown view '" + view + "'");
       return copyOut(frame_.pixels);
     });
   }
@@ -514,6 +526,14 @@ class SessionJs {
     return guarded([&] {
       if (!s_.hasImage()) throwJsError("no photo loaded");
       return abstractionToJs(s_.photo(), style, values, reference);
+    });
+  }
+  // The same, calling onProgress(done, total) as regions finish growing.
+  val abstractWithProgress(const val& style, const val& values, const val& reference,
+                           const val& onProgress) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      return abstractionToJs(s_.photo(), style, values, reference, onProgress);
     });
   }
 
@@ -605,6 +625,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("exportSvg", &SessionJs::exportSvg)
       .function("reportJson", &SessionJs::reportJson)
       .function("abstract", &SessionJs::abstract)
+      .function("abstractWithProgress", &SessionJs::abstractWithProgress)
       .function("setFeatures", &SessionJs::setFeatures)
       .function("loadFeatures", &SessionJs::loadFeatures)
       .function("clearFeatures", &SessionJs::clearFeatures)

@@ -59,6 +59,9 @@
 //   exported   {format, mime, bytes | text}          PNG bytes, or SVG text
 //   abstracted {width, height, pixels, png, svg, report}  RGBA + PNG bytes, SVG text
 //                                                   (rdp/fourier, else null), JSON report
+//   abstractProgress {request, done, total}         id 0, during an `abstract` request
+//                                                   (request = its id): regions grown so
+//                                                   far of all, at most every 100 ms
 //   ok         {}                                   a request that has no other reply
 //   error      {message, fatal}                     the request failed; nothing changed.
 //                                                   fatal: the engine trapped and the page
@@ -71,7 +74,7 @@
       'fix', 'clearFixes', 'view', 'export', 'cancel', 'selfTest', 'abstract',
       'setFeatures', 'loadFeatures', 'clearFeatures', 'snapshot', 'restore'],
     replies: ['ready', 'loaded', 'segmented', 'progress', 'frame', 'fixed', 'exported', 'ok', 'error',
-      'abstracted', 'features', 'snapshot', 'restored'],
+      'abstracted', 'abstractProgress', 'features', 'snapshot', 'restored'],
     abstractStyles: ['modal', 'rdp', 'fourier', 'bw', 'palette'],
     views: ['result', 'segments', 'mean', 'original'],
     fixValues: { free: -1, white: 0, black: 1 },

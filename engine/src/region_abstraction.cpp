@@ -85,8 +85,8 @@ GrowthParams growthParamsFrom(const ParamSet& params) {
 }
 
 Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& params,
-                                  const AbstractStyle* styleOverride,
-                                  const PaletteResult* palette) {
+                                  const AbstractStyle* styleOverride, const PaletteResult* palette,
+                                  const GrowthProgress& progress) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("abstract: image has no pixels");
   AbstractStyle style = styleOverride ? *styleOverride : AbstractStyle::Modal;
@@ -129,7 +129,7 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   // provably own no pixel may stop early (exact, see growRegions).
   GrowthParams gp = growthParamsFrom(params);
   if (shapesStyle && gp.mode == GrowthMode::Fast) gp.mode = GrowthMode::Full;
-  auto regions = growOwnedRegions(lab, a.seeds.seeds, gp, lanes, ownership, laneSink);
+  auto regions = growOwnedRegions(lab, a.seeds.seeds, gp, lanes, ownership, laneSink, progress);
   if (!regions) return regions.status();
   a.regions = regions.take();
   std::vector<RegionShape> shapes;

@@ -688,38 +688,89 @@ void Ownership::merge(const Ownership& other) {
 
 namespace {
 
+// Regions grown so far over all lanes; reports to `fn` from the calling
+// thread only, at every further 1 % and at the end.
+class ProgressCounter {
+ public:
+  ProgressCounter(const GrowthProgress& fn, int total)
+      : fn_(fn), total_(total), step_(std::max(1, (total + 99) / 100)) {
+#if WT_HAVE_THREADS
+    caller_ = std::this_thread::get_id();
+#endif
+  }
+  void regionDone() {
+    if (!fn_) return;
+#if WT_HAVE_THREADS
+    const int done = done_.fetch_add(1) + 1;
+    if (std::this_thread::get_id() != caller_) return;
+#else
+    const int done = ++done_;
+#endif
+    if (done >= next_ && done < total_) {
+      next_ = done + step_;
+      fn_(done, total_);
+    }
+  }
+  void finish() {
+    if (fn_) fn_(total_, total_);
+  }
+
+ private:
+  const GrowthProgress& fn_;
+  int total_, step_;
+  int next_ = 1;  // touched by the calling thread only
+#if WT_HAVE_THREADS
+  std::atomic<int> done_{0};
+  std::thread::id caller_;
+#else
+  int done_ = 0;
+#endif
+};
+
 // One lane: its regions' global ids are lane, lane + lanes, ...; the lane's
 // Ownership and the optional extra sink see global ids.
 class LaneSink : public RegionSink {
  public:
-  LaneSink(int lane, int lanes, int width, int height, RegionSink* extra)
-      : own(width, height), lane_(lane), lanes_(lanes), extra_(extra) {}
+  LaneSink(int lane, int lanes, int width, int height, RegionSink* extra, ProgressCounter* progress)
+      : own(width, height), lane_(lane), lanes_(lanes), extra_(extra), progress_(progress) {}
   void onRegion(int local, const int32_t* m, size_t n, bool capped) override {
     const int id = lane_ + lanes_ * local;
     own.onRegion(id, m, n, capped);
     if (extra_) extra_->onRegion(id, m, n, capped);
+    progress_->regionDone();
   }
   Ownership own;
 
  private:
   int lane_, lanes_;
   RegionSink* extra_;
+  ProgressCounter* progress_;
 };
 
 }  // namespace
 
 Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vector<Seed>& seeds,
                                             const GrowthParams& gp, int lanes, Ownership& ownership,
-                                            const LaneSinkFactory& laneSink) {
+                                            const LaneSinkFactory& laneSink,
+                                            const GrowthProgress& progress) {
   WT_RETURN_IF_ERROR(checkGrowthInput(lab, seeds, gp));
   if (lanes < 1 || lanes > 64) return invalidArgument("growth-threads must be in [1, 64]");
   lanes = int(std::min<size_t>(size_t(lanes), std::max<size_t>(seeds.size(), 1)));
+  ProgressCounter counter(progress, int(seeds.size()));
   if (lanes == 1) {
     RegionSink* extra = laneSink ? laneSink(0) : nullptr;
+    struct Counting : RegionSink {
+      ProgressCounter* c = nullptr;
+      void onRegion(int, const int32_t*, size_t, bool) override { c->regionDone(); }
+    } counting;
+    counting.c = &counter;
     std::vector<RegionSink*> sinks = {&ownership};
     if (extra) sinks.push_back(extra);
+    if (progress) sinks.push_back(&counting);
     SinkList sink(sinks);
-    return growRegions(lab, seeds, gp, &sink, &ownership);
+    auto r = growRegions(lab, seeds, gp, &sink, &ownership);
+    if (r) counter.finish();
+    return r;
   }
 
   struct Lane {
@@ -732,7 +783,7 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
     for (size_t r = size_t(l); r < seeds.size(); r += size_t(lanes))
       lane[size_t(l)].seeds.push_back(seeds[r]);
     lane[size_t(l)].sink = std::make_unique<LaneSink>(l, lanes, lab.width, lab.height,
-                                                      laneSink ? laneSink(l) : nullptr);
+                                                      laneSink ? laneSink(l) : nullptr, &counter);
   }
   auto runLane = [&](int l) {
     Lane& ln = lane[size_t(l)];
@@ -786,6 +837,7 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
     ownership.merge(ln.sink->own);
     ln.sink.reset();  // the lane's map is no longer needed
   }
+  counter.finish();
   return out;
 }
 

@@ -291,6 +291,12 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   await page.waitForSelector('body[data-abstract-state="running"]');
   await page.waitForTimeout(300);
   assert.equal(await page.getAttribute('body', 'data-abstract-state'), 'running', 'still running after 300 ms');
+  // The worker reports the regions grown while the one engine call goes on.
+  await page.waitForFunction(() => Number(document.body.dataset.abstractProgress) >= 1 &&
+    /\d+ % of the regions grown \(\d+ of \d+\)/.test(document.getElementById('abstract-status').textContent),
+  null, { timeout: 10000 });
+  t.diagnostic(`progress shown: ${await page.textContent('#abstract-status')}`);
+  assert.equal(await page.getAttribute('body', 'data-abstract-state'), 'running');
   const t0 = Date.now();
   await page.click('#abstract-cancel');
   // Stopped within 1 s: the page says so, Cancel is gone and the page answers (its thread

@@ -114,6 +114,20 @@ test('abstract: growth-threads splits the work, not the result (native threads =
     (e) => e instanceof Error && /growth-threads/.test(e.message));
 });
 
+test('abstract: onProgress reports regions grown, in order, ending at the total', () => {
+  const calls = [];
+  const r = M.abstract(small, 'modal', {}, undefined, (done, total) => calls.push([done, total]));
+  assert.ok(calls.length >= 2 && calls.length <= 101, String(calls.length));
+  assert.deepEqual(calls.at(-1), [r.report.seeds, r.report.seeds]);
+  for (let i = 1; i < calls.length; ++i) assert.ok(calls[i][0] > calls[i - 1][0]);
+  // A throwing callback: its error comes out after the engine returns, as is.
+  const oops = new Error('listener failed');
+  assert.throws(() => M.abstract(small, 'modal', {}, undefined, () => { throw oops; }), (e) => e === oops);
+  assert.throws(() => M.abstract(small, 'modal', {}, undefined, 42),
+    (e) => e instanceof Error && /progress callback must be a function/.test(e.message));
+  assert.equal(M.abstract(small, 'modal', {}).width, 64, 'the module still works');
+});
+
 test('abstract: RGBA input, session photo, style from values', () => {
   const img = M.decodeImage(small);
   const a = M.abstract({ pixels: img.pixels, width: 64, height: 43 }, null, { style: 'bw' });
@@ -153,9 +167,16 @@ test('worker: abstract request replies with pixels, PNG, SVG and report; errors 
   req('abstract', { style: 'modal', values: {} });
   assert.match(out.at(-1).message, /no photo loaded/);
   req('load', { bytes: new Uint8Array(small).buffer });
+  const before = out.length;
   req('abstract', { style: 'fourier', values: { 'fourier-coefficients': 5 } });
   const r = out.at(-1);
   assert.equal(r.type, 'abstracted', r.message);
+  // Progress events for this request (id 0, request = its id) come first and
+  // end with every region grown.
+  const prog = out.slice(before, -1).filter((m) => m.type === 'abstractProgress');
+  assert.ok(prog.length >= 1, 'progress was reported');
+  assert.ok(prog.every((m) => m.id === 0 && m.request === r.id && m.total === r.report.regionsBeforeFlattening));
+  assert.deepEqual([prog.at(-1).done, prog.at(-1).total], [r.report.seeds, r.report.seeds]);
   assert.equal(r.pixels.byteLength, 64 * 43 * 4);
   assert.ok(r.png instanceof ArrayBuffer && r.png.byteLength > 100);
   assert.match(r.svg, /<path /);

@@ -11,6 +11,8 @@
 // On synthetic images (flat areas with many exactly equal costs, steps, noise,
 // gradients) and small real photos (../shared/data, box-downscaled to 1/4).
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "seg_eval_support.h"
@@ -342,4 +344,42 @@ TEST_CASE("lanes: a lane count out of range is refused", "[regiongrowth][lanes][
   ParamSet p;
   CHECK(!p.set("growth-threads", 0).isOk());
   CHECK(!p.set("growth-threads", 65).isOk());
+}
+
+TEST_CASE("lanes: progress counts regions, on the calling thread, ending at the total",
+          "[regiongrowth][lanes]") {
+  LabImage lab = toLab(synthetic(61, 47, 3));
+  std::vector<Seed> seeds = seedsOf(lab);
+  for (int y = 1; y < 47; y += 2)
+    for (int x = 1; x < 61; x += 3) {
+      Seed s;
+      s.x = x;
+      s.y = y;
+      seeds.push_back(s);
+    }
+  REQUIRE(seeds.size() > 300);
+  const int total = int(seeds.size());
+  for (int lanes : {1, 3}) {
+    INFO("lanes " << lanes);
+    std::vector<std::pair<int, int>> calls;
+    const auto caller = std::this_thread::get_id();
+    bool otherThread = false;
+    Ownership own(lab.width, lab.height);
+    GrowthParams gp;
+    gp.k = 3;
+    auto r = growOwnedRegions(lab, seeds, gp, lanes, own, nullptr, [&](int done, int all) {
+      if (std::this_thread::get_id() != caller) otherThread = true;
+      calls.emplace_back(done, all);
+    });
+    REQUIRE(r.isOk());
+    CHECK(!otherThread);
+    REQUIRE(calls.size() >= 2);
+    CHECK(calls.size() <= 102);
+    CHECK(calls.back() == std::make_pair(total, total));
+    for (size_t i = 1; i < calls.size(); ++i) {
+      CHECK(calls[i].first > calls[i - 1].first);
+      CHECK(calls[i].second == total);
+    }
+    if (lanes == 1) CHECK(calls.size() >= 90);  // every 1 %
+  }
 }

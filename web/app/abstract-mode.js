@@ -96,10 +96,8 @@ export function initAbstractMode(app) {
     const started = performance.now();
     const runPhoto = photo;
     const label = `${photo.width}×${photo.height}, ${style()}`;
-    running = { id, started, timer: setInterval(() => {
-      status(`Abstracting ${label}… ${((performance.now() - started) / 1000).toFixed(0)} s` +
-        ' (region growth at full size can take a while; Cancel stops it).');
-    }, 500) };
+    running = { id, started, grown: null, timer: setInterval(() => showRunning(label), 500) };
+    delete document.body.dataset.abstractProgress;
     setState('running');
     status(`Abstracting ${label}…`);
     $('abstract-cancel').hidden = false;
@@ -142,6 +140,32 @@ export function initAbstractMode(app) {
       if (running?.id === id) finish();
     }
   }
+  // While a run goes on: elapsed time and, once the worker reports it, the
+  // regions grown so far with a rough time left (regions are not all equally
+  // costly, so the estimate is a guide; it improves as the run goes on).
+  function showRunning(label) {
+    const secs = (performance.now() - running.started) / 1000;
+    const g = running.grown;
+    let text = `Abstracting ${label}… ${secs.toFixed(0)} s`;
+    if (g && g.total > 0) {
+      const pct = Math.floor((100 * g.done) / g.total);
+      text += `: ${pct} % of the regions grown (${g.done.toLocaleString('en')} of ${g.total.toLocaleString('en')})`;
+      if (g.done > 0 && g.done < g.total && g.secs > 1) {
+        const left = (g.secs * (g.total - g.done)) / g.done;
+        text += `, about ${left < 90 ? `${Math.max(1, Math.round(left))} s` : `${Math.round(left / 60)} min`} left`;
+      }
+      text += '. Cancel stops it.';
+      document.body.dataset.abstractProgress = String(pct);
+    } else {
+      text += ' (region growth at full size can take a while; Cancel stops it).';
+    }
+    status(text);
+  }
+  document.addEventListener('wholetone:abstract-progress', (e) => {
+    if (!running) return;
+    const { done, total } = e.detail;
+    running.grown = { done, total, secs: (performance.now() - running.started) / 1000 };
+  });
   function finish() {
     clearInterval(running.timer);
     running = null;

@@ -162,6 +162,8 @@ $('cancel').addEventListener('click', cancelWork);
 function onMessage(msg) {
   if (msg.type === 'ready') return onReady(msg);
   if (msg.type === 'progress') return onProgress(msg);
+  if (msg.type === 'abstractProgress')
+    return document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg }));
   if (msg.type === 'frame' && msg.id === 0) return drawFrame(msg);
   if (msg.type === 'error' && (msg.fatal || msg.id === 0)) {
     const p = pending.get(msg.id);

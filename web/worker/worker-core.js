@@ -146,7 +146,9 @@
         sendFrame(msg.id);
       },
       // Region-growth abstraction of the current photo (GI 2020); one
-      // uninterruptible wasm call, the optimiser's state is untouched.
+      // uninterruptible wasm call, the optimiser's state is untouched. While
+      // it runs, `abstractProgress` events (id 0, request = this id) report
+      // the regions grown, at most every 100 ms and once at the end.
       abstract(msg) {
         if (!Protocol.abstractStyles.includes(msg.style))
           throw new Error(`style must be one of ${Protocol.abstractStyles.join('|')}, not '${msg.style}'`);
@@ -154,8 +156,14 @@
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
           throw new Error('abstract: reference must be the image file\'s bytes (ArrayBuffer)');
-        const r = session.abstract(msg.style, msg.values || {},
-          msg.reference != null ? new Uint8Array(msg.reference) : null);
+        let lastSent = -Infinity;
+        const r = session.abstractWithProgress(msg.style, msg.values || {},
+          msg.reference != null ? new Uint8Array(msg.reference) : null, (done, total) => {
+            const t = now();
+            if (done < total && t - lastSent < 100) return;
+            lastSent = t;
+            send('abstractProgress', 0, { request: msg.id, done, total });
+          });
         send('abstracted', msg.id, { width: r.width, height: r.height, pixels: r.pixels.buffer,
           png: r.png.buffer, svg: r.svg, report: r.report }, [r.pixels.buffer, r.png.buffer]);
       },

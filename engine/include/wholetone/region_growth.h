@@ -279,13 +279,20 @@ std::vector<int32_t> assignOwnership(const RegionCollector& regions, int width, 
 // with the same result and the same counters. `laneSink` (optional) gives each
 // lane an extra sink, called from that lane's thread with global region ids in
 // increasing order. `ownership` receives the merged map.
+// `progress` (optional) is called as progress(done, total) with the number of
+// regions grown so far (all lanes), whenever that passes another 1 % of the
+// total and once at the end, and only from the calling thread (so a binding
+// may call into its host from it; with threads, updates come while the
+// calling thread is itself growing a lane).
 // Errors: as growRegions; an allocation failure inside a lane is returned as
 // a status, never thrown across a thread.
 using LaneSinkFactory = std::function<RegionSink*(int lane)>;
+using GrowthProgress = std::function<void(int done, int total)>;
 Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vector<Seed>& seeds,
                                             const GrowthParams& params, int lanes,
                                             Ownership& ownership,
-                                            const LaneSinkFactory& laneSink = nullptr);
+                                            const LaneSinkFactory& laneSink = nullptr,
+                                            const GrowthProgress& progress = nullptr);
 
 struct FlatRegions {
   LabelImage labels;                  // dense ids 0..N-1 in raster order, 4-connected
@@ -460,9 +467,11 @@ struct Abstraction {
 // background-sigma, style; palette-k through the palette given here).
 // `style` overrides the registry's "style" when non-null. The palette style
 // needs `palette` (from paletteFromImage); without it InvalidArgument.
+// `progress` (optional) reports the growth stage as growOwnedRegions does.
 Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& params,
                                   const AbstractStyle* style = nullptr,
-                                  const PaletteResult* palette = nullptr);
+                                  const PaletteResult* palette = nullptr,
+                                  const GrowthProgress& progress = nullptr);
 
 SeedParams seedParamsFrom(const ParamSet& params);
 GrowthParams growthParamsFrom(const ParamSet& params);
