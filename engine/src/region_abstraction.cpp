@@ -84,9 +84,13 @@ GrowthParams growthParamsFrom(const ParamSet& params) {
   return g;
 }
 
-Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& params,
-                                  const AbstractStyle* styleOverride, const PaletteResult* palette,
-                                  const GrowthProgress& progress) {
+namespace {
+
+// abstractImage, with the growth either done here (lanes == nullptr) or
+// handed in as lanes grown elsewhere (abstractImageFromLanes).
+Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params,
+                                 const AbstractStyle* styleOverride, const PaletteResult* palette,
+                                 const GrowthProgress& progress, std::vector<GrownLane>* grown) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("abstract: image has no pixels");
   AbstractStyle style = styleOverride ? *styleOverride : AbstractStyle::Modal;
@@ -97,6 +101,11 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   }
   if (style == AbstractStyle::Palette && (!palette || palette->colours.empty()))
     return invalidArgument("the palette style needs a reference image (--palette-from REF)");
+  const bool shapesStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
+  if (grown && shapesStyle)
+    return invalidArgument(
+        "the rdp and fourier styles trace every region while it grows, so "
+        "their lanes cannot be grown elsewhere");
 
   Abstraction a;
   const auto tAll = Clock::now();
@@ -113,7 +122,6 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
 
   // 3.2 Growth, with 3.3 ownership (and, for the shape styles, the section 4
   // contour tracing) streamed region by region.
-  const bool shapesStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
   t = Clock::now();
   Ownership ownership(photo.width, photo.height);
   // One contour tracer per lane (growOwnedRegions); their shapes are merged
@@ -129,7 +137,9 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   // provably own no pixel may stop early (exact, see growRegions).
   GrowthParams gp = growthParamsFrom(params);
   if (shapesStyle && gp.mode == GrowthMode::Fast) gp.mode = GrowthMode::Full;
-  auto regions = growOwnedRegions(lab, a.seeds.seeds, gp, lanes, ownership, laneSink, progress);
+  auto regions =
+      grown ? mergeLanes(a.seeds.seeds, photo.width, photo.height, *grown, ownership)
+            : growOwnedRegions(lab, a.seeds.seeds, gp, lanes, ownership, laneSink, progress);
   if (!regions) return regions.status();
   a.regions = regions.take();
   std::vector<RegionShape> shapes;
@@ -207,6 +217,30 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   }
   a.timings.total = msSince(tAll);
   return a;
+}
+
+}  // namespace
+
+Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& params,
+                                  const AbstractStyle* style, const PaletteResult* palette,
+                                  const GrowthProgress& progress) {
+  return abstractWith(photo, params, style, palette, progress, nullptr);
+}
+
+Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& params, int lane,
+                                      int lanes, const GrowthProgress& progress) {
+  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
+    return invalidArgument("abstract: image has no pixels");
+  LabImage lab = toLab(photo);
+  auto seeds = placeSeeds(lab, seedParamsFrom(params));
+  if (!seeds) return seeds.status();
+  return growLane(lab, seeds.value().seeds, growthParamsFrom(params), lane, lanes, progress);
+}
+
+Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamSet& params,
+                                           const AbstractStyle* style, const PaletteResult* palette,
+                                           std::vector<GrownLane>& lanes) {
+  return abstractWith(photo, params, style, palette, nullptr, &lanes);
 }
 
 Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& params) {

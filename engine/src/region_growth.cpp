@@ -664,24 +664,6 @@ std::vector<int32_t> assignOwnership(const RegionCollector& regions, int width, 
   return own.owner();
 }
 
-void Ownership::merge(const Ownership& other) {
-  const size_t N = owner_.size();
-  if (other.owner_.size() != N) return;  // different images: nothing comparable
-  const int64_t top = int64_t(N) + 1;
-  for (size_t p = 0; p < N; ++p) {
-    const int32_t id = other.owner_[p];
-    if (id < 0) continue;
-    const int64_t sz = other.ownerSize_[p];
-    if (sz < ownerSize_[p] || (sz == ownerSize_[p] && id < owner_[p])) {
-      sizeCount_[size_t(std::min(ownerSize_[p], top))]--;
-      sizeCount_[size_t(std::min(sz, top))]++;
-      ownerSize_[p] = sz;
-      owner_[p] = id;
-    }
-  }
-  while (largest_ > 0 && sizeCount_[size_t(largest_)] == 0) --largest_;
-}
-
 // ============================================================================
 // 3.2 + 3.3 in lanes (see growOwnedRegions in the header)
 // ============================================================================
@@ -747,14 +729,136 @@ class LaneSink : public RegionSink {
   ProgressCounter* progress_;
 };
 
+// Grows lane `lane` of `lanes` (inputs already checked).
+Result<GrownLane> growLaneChecked(const LabImage& lab, const std::vector<Seed>& seeds,
+                                  const GrowthParams& gp, int lane, int lanes, RegionSink* extra,
+                                  ProgressCounter* progress) {
+  try {
+    std::vector<Seed> mine;
+    for (size_t r = size_t(lane); r < seeds.size(); r += size_t(lanes)) mine.push_back(seeds[r]);
+    LaneSink sink(lane, lanes, lab.width, lab.height, extra, progress);
+    auto grown = growRegions(lab, mine, gp, &sink, &sink.own);
+    if (!grown) return grown.status();
+    GrownLane out;
+    out.lane = lane;
+    out.lanes = lanes;
+    out.regions = grown.take();
+    sink.own.release(out.owner, out.ownerSize);
+    return out;
+  } catch (const std::bad_alloc&) {
+    return tooLarge("region growth ran out of memory (try fewer growth threads)");
+  }
+}
+
+Status checkLanes(int lanes) {
+  if (lanes < 1 || lanes > 64) return invalidArgument("growth-threads must be in [1, 64]");
+  return Status::ok();
+}
+
 }  // namespace
+
+void Ownership::release(std::vector<int32_t>& owner, std::vector<int64_t>& ownerSize) {
+  owner = std::move(owner_);
+  ownerSize = std::move(ownerSize_);
+  *this = Ownership(0, 0);
+}
+
+Status Ownership::merge(const std::vector<int32_t>& owner, const std::vector<int64_t>& ownerSize) {
+  const size_t N = owner_.size();
+  if (owner.size() != N || ownerSize.size() != N)
+    return invalidArgument("lane ownership map has " + std::to_string(owner.size()) +
+                           " pixels, expected " + std::to_string(N));
+  for (size_t p = 0; p < N; ++p)
+    if (owner[p] >= 0 && ownerSize[p] < 1)
+      return invalidArgument("lane ownership map has a region size below 1");
+  const int64_t top = int64_t(N) + 1;
+  for (size_t p = 0; p < N; ++p) {
+    const int32_t id = owner[p];
+    if (id < 0) continue;
+    const int64_t sz = ownerSize[p];
+    if (sz < ownerSize_[p] || (sz == ownerSize_[p] && id < owner_[p])) {
+      sizeCount_[size_t(std::min(ownerSize_[p], top))]--;
+      sizeCount_[size_t(std::min(sz, top))]++;
+      ownerSize_[p] = sz;
+      owner_[p] = id;
+    }
+  }
+  while (largest_ > 0 && sizeCount_[size_t(largest_)] == 0) --largest_;
+  return Status::ok();
+}
+
+Result<GrownLane> growLane(const LabImage& lab, const std::vector<Seed>& seeds,
+                           const GrowthParams& gp, int lane, int lanes,
+                           const GrowthProgress& progress) {
+  WT_RETURN_IF_ERROR(checkGrowthInput(lab, seeds, gp));
+  WT_RETURN_IF_ERROR(checkLanes(lanes));
+  if (lane < 0 || lane >= lanes)
+    return invalidArgument("lane " + std::to_string(lane) + " is not in [0, " +
+                           std::to_string(lanes - 1) + "]");
+  const int total = int((seeds.size() + size_t(lanes) - 1 - size_t(lane)) / size_t(lanes));
+  ProgressCounter counter(progress, total);
+  auto r = growLaneChecked(lab, seeds, gp, lane, lanes, nullptr, &counter);
+  if (r) counter.finish();
+  return r;
+}
+
+Result<OverlappingRegions> mergeLanes(const std::vector<Seed>& seeds, int width, int height,
+                                      std::vector<GrownLane>& lanes, Ownership& ownership) {
+  const int L = int(lanes.size());
+  WT_RETURN_IF_ERROR(checkLanes(L));
+  std::vector<uint8_t> seen(size_t(L), 0);
+  const size_t n = seeds.size();
+  for (const GrownLane& g : lanes) {
+    if (g.lanes != L || g.lane < 0 || g.lane >= L || seen[size_t(g.lane)])
+      return invalidArgument("lane results must be lanes 0.." + std::to_string(L - 1) + " of " +
+                             std::to_string(L) + ", each once");
+    seen[size_t(g.lane)] = 1;
+    const size_t mine = (n + size_t(L) - 1 - size_t(g.lane)) / size_t(L);
+    const OverlappingRegions& o = g.regions;
+    if (o.sizes.size() != mine || o.baseline.size() != mine || o.capped.size() != mine ||
+        o.hidden.size() != mine)
+      return invalidArgument("lane " + std::to_string(g.lane) + " has " +
+                             std::to_string(o.sizes.size()) + " regions, expected " +
+                             std::to_string(mine) + " (grown from other seeds?)");
+    for (int32_t id : g.owner)
+      if (id >= 0 && (size_t(id) >= n || id % L != g.lane))
+        return invalidArgument("lane " + std::to_string(g.lane) + " names region " +
+                               std::to_string(id) + ", which is not one of its regions");
+  }
+  OverlappingRegions out;
+  out.width = width;
+  out.height = height;
+  out.seeds = seeds;
+  out.sizes.assign(n, 0);
+  out.baseline.assign(n, -1.0f);
+  out.capped.assign(n, 0);
+  out.hidden.assign(n, 0);
+  for (GrownLane& g : lanes) {
+    const OverlappingRegions& o = g.regions;
+    for (size_t i = 0; i < o.sizes.size(); ++i) {
+      const size_t r = size_t(g.lane) + size_t(L) * i;
+      out.sizes[r] = o.sizes[i];
+      out.baseline[r] = o.baseline[i];
+      out.capped[r] = o.capped[i];
+      out.hidden[r] = o.hidden[i];
+    }
+    out.numCapped += o.numCapped;
+    out.numHidden += o.numHidden;
+    out.visited += o.visited;
+    out.touched += o.touched;
+    WT_RETURN_IF_ERROR(ownership.merge(g.owner, g.ownerSize));
+    g.owner = {};  // the lane's map is no longer needed
+    g.ownerSize = {};
+  }
+  return out;
+}
 
 Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vector<Seed>& seeds,
                                             const GrowthParams& gp, int lanes, Ownership& ownership,
                                             const LaneSinkFactory& laneSink,
                                             const GrowthProgress& progress) {
   WT_RETURN_IF_ERROR(checkGrowthInput(lab, seeds, gp));
-  if (lanes < 1 || lanes > 64) return invalidArgument("growth-threads must be in [1, 64]");
+  WT_RETURN_IF_ERROR(checkLanes(lanes));
   lanes = int(std::min<size_t>(size_t(lanes), std::max<size_t>(seeds.size(), 1)));
   ProgressCounter counter(progress, int(seeds.size()));
   if (lanes == 1) {
@@ -773,25 +877,12 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
     return r;
   }
 
-  struct Lane {
-    std::vector<Seed> seeds;
-    std::unique_ptr<LaneSink> sink;
-    Result<OverlappingRegions> result{OverlappingRegions{}};
-  };
-  std::vector<Lane> lane(static_cast<size_t>(lanes));
-  for (int l = 0; l < lanes; ++l) {
-    for (size_t r = size_t(l); r < seeds.size(); r += size_t(lanes))
-      lane[size_t(l)].seeds.push_back(seeds[r]);
-    lane[size_t(l)].sink = std::make_unique<LaneSink>(l, lanes, lab.width, lab.height,
-                                                      laneSink ? laneSink(l) : nullptr, &counter);
-  }
+  std::vector<RegionSink*> extra(size_t(lanes), nullptr);
+  if (laneSink)
+    for (int l = 0; l < lanes; ++l) extra[size_t(l)] = laneSink(l);
+  std::vector<Result<GrownLane>> grown(size_t(lanes), Result<GrownLane>(GrownLane{}));
   auto runLane = [&](int l) {
-    Lane& ln = lane[size_t(l)];
-    try {
-      ln.result = growRegions(lab, ln.seeds, gp, ln.sink.get(), &ln.sink->own);
-    } catch (const std::bad_alloc&) {
-      ln.result = tooLarge("region growth ran out of memory (try fewer growth threads)");
-    }
+    grown[size_t(l)] = growLaneChecked(lab, seeds, gp, l, lanes, extra[size_t(l)], &counter);
   };
 #if WT_HAVE_THREADS
   {
@@ -809,36 +900,14 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
 #else
   for (int l = 0; l < lanes; ++l) runLane(l);
 #endif
-
-  OverlappingRegions out;
-  out.width = lab.width;
-  out.height = lab.height;
-  out.seeds = seeds;
-  const size_t n = seeds.size();
-  out.sizes.assign(n, 0);
-  out.baseline.assign(n, -1.0f);
-  out.capped.assign(n, 0);
-  out.hidden.assign(n, 0);
-  for (int l = 0; l < lanes; ++l) {
-    Lane& ln = lane[size_t(l)];
-    if (!ln.result) return ln.result.status();
-    const OverlappingRegions& o = ln.result.value();
-    for (size_t i = 0; i < o.sizes.size(); ++i) {
-      const size_t r = size_t(l) + size_t(lanes) * i;
-      out.sizes[r] = o.sizes[i];
-      out.baseline[r] = o.baseline[i];
-      out.capped[r] = o.capped[i];
-      out.hidden[r] = o.hidden[i];
-    }
-    out.numCapped += o.numCapped;
-    out.numHidden += o.numHidden;
-    out.visited += o.visited;
-    out.touched += o.touched;
-    ownership.merge(ln.sink->own);
-    ln.sink.reset();  // the lane's map is no longer needed
+  std::vector<GrownLane> done;
+  for (auto& g : grown) {
+    if (!g) return g.status();
+    done.push_back(g.take());
   }
-  counter.finish();
-  return out;
+  auto merged = mergeLanes(seeds, lab.width, lab.height, done, ownership);
+  if (merged) counter.finish();
+  return merged;
 }
 
 FlatRegions flattenRegions(const std::vector<int32_t>& owner, int width, int height) {

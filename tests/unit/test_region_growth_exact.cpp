@@ -383,3 +383,89 @@ TEST_CASE("lanes: progress counts regions, on the calling thread, ending at the 
     if (lanes == 1) CHECK(calls.size() >= 90);  // every 1 %
   }
 }
+
+TEST_CASE("lanes grown elsewhere: abstractImageFromLanes equals abstractImage",
+          "[regiongrowth][exact][lanes][photos]") {
+  WT_REQUIRE_SHARED_DATA(dir);
+  auto img = loadImageFile(dir + "/bsds_42049.jpg");
+  REQUIRE(img.isOk());
+  const ImageRGBA8 photo =
+      wt::test::resized(img.value(), img.value().width / 4, img.value().height / 4);
+  ParamSet params;
+  for (AbstractStyle st : {AbstractStyle::Modal, AbstractStyle::BlackWhite}) {
+    INFO(abstractStyleName(st));
+    auto whole = abstractImage(photo, params, &st);
+    REQUIRE(whole.isOk());
+    for (int L : {1, 2, 5}) {
+      INFO("lanes " << L);
+      std::vector<GrownLane> lanes;
+      for (int l = L - 1; l >= 0; --l) {  // any order
+        auto g = growAbstractionLane(photo, params, l, L);
+        REQUIRE(g.isOk());
+        lanes.push_back(g.take());
+      }
+      auto a = abstractImageFromLanes(photo, params, &st, nullptr, lanes);
+      REQUIRE(a.isOk());
+      CHECK(a.value().image.pixels == whole.value().image.pixels);
+      CHECK(a.value().flat.labels.labels == whole.value().flat.labels.labels);
+      CHECK(a.value().regions.numRegions() == whole.value().regions.numRegions());
+    }
+  }
+}
+
+TEST_CASE("lanes grown elsewhere: lane sets that do not fit are refused",
+          "[regiongrowth][lanes][bad]") {
+  const ImageRGBA8 photo = synthetic(40, 30, 3);
+  const ImageRGBA8 other = synthetic(30, 40, 3);
+  ParamSet params;
+  auto lanesOf = [&](const ImageRGBA8& im, int L) {
+    std::vector<GrownLane> v;
+    for (int l = 0; l < L; ++l) {
+      auto g = growAbstractionLane(im, params, l, L);
+      REQUIRE(g.isOk());
+      v.push_back(g.take());
+    }
+    return v;
+  };
+  const AbstractStyle modal = AbstractStyle::Modal, rdp = AbstractStyle::Rdp;
+  auto refused = [&](std::vector<GrownLane> v, const AbstractStyle& st, const char* what) {
+    auto a = abstractImageFromLanes(photo, params, &st, nullptr, v);
+    REQUIRE(!a.isOk());
+    INFO(a.status().message());
+    CHECK(a.status().message().find(what) != std::string::npos);
+  };
+  {
+    auto v = lanesOf(photo, 3);
+    v.pop_back();  // lane 2 missing: the others say 3 lanes
+    refused(v, modal, "lanes 0..1 of 2");
+  }
+  {
+    auto v = lanesOf(photo, 2);
+    v[1] = v[0];  // lane 0 twice
+    refused(v, modal, "each once");
+  }
+  refused(lanesOf(other, 2), modal, "grown from other seeds");  // another photo's lanes
+  {
+    auto v = lanesOf(photo, 2);
+    v[1].owner.pop_back();  // a map of the wrong size
+    v[1].ownerSize.pop_back();
+    refused(v, modal, "pixels, expected");
+  }
+  {
+    auto v = lanesOf(photo, 2);
+    for (int32_t& id : v[0].owner)
+      if (id >= 0) {
+        id = 1;  // a region of lane 1
+        break;
+      }
+    refused(v, modal, "not one of its regions");
+  }
+  refused(lanesOf(photo, 2), rdp, "rdp and fourier");
+  {
+    std::vector<GrownLane> none;
+    refused(none, modal, "growth-threads");
+  }
+  CHECK(!growAbstractionLane(photo, params, 2, 2).isOk());
+  CHECK(!growAbstractionLane(photo, params, -1, 2).isOk());
+  CHECK(!growAbstractionLane(photo, params, 0, 65).isOk());
+}

@@ -248,10 +248,14 @@ class Ownership : public RegionSink {
   // counts as count + 1), or W*H + 1 while some pixel has no owner. Never
   // increases. Kept by a histogram of owner sizes: O(1) amortised.
   int64_t largestOwnerSize() const { return largest_; }
-  // Takes every pixel that `other` owns with a smaller (size, id) than this
-  // map: the minimum of two maps built from disjoint sets of regions, as if
-  // one map had seen both sets (see growOwnedRegions).
-  void merge(const Ownership& other);
+  const std::vector<int64_t>& ownerSizes() const { return ownerSize_; }
+  // Takes every pixel that another map (owner ids, owner sizes; built from a
+  // disjoint set of regions) owns with a smaller (size, id): the minimum of
+  // the two, as if one map had seen both sets (see growOwnedRegions).
+  // InvalidArgument if the sizes do not match this image.
+  Status merge(const std::vector<int32_t>& owner, const std::vector<int64_t>& ownerSize);
+  // Moves the two arrays out; the map is empty afterwards.
+  void release(std::vector<int32_t>& owner, std::vector<int64_t>& ownerSize);
 
  private:
   std::vector<int32_t> owner_;
@@ -293,6 +297,27 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
                                             Ownership& ownership,
                                             const LaneSinkFactory& laneSink = nullptr,
                                             const GrowthProgress& progress = nullptr);
+
+// The two halves of growOwnedRegions, for hosts that grow lanes elsewhere
+// (the web page grows them in separate workers, wasm/bindings.cpp):
+// growLane grows lane `lane` of `lanes` (regions lane, lane + lanes, ... in
+// that order, with the lane's early stop) and returns the lane's ownership
+// map with global ids; mergeLanes takes lanes 0..L-1 (each once, any order)
+// grown from the same seeds, checks they fit (region counts, ids of the
+// lane's own regions, map sizes: InvalidArgument otherwise) and gives the
+// regions summary in id order while `ownership` takes their maps. progress
+// counts the lane's own regions.
+struct GrownLane {
+  int lane = 0, lanes = 1;
+  OverlappingRegions regions;      // the lane's regions, in lane order
+  std::vector<int32_t> owner;      // per pixel: a global region id, or -1
+  std::vector<int64_t> ownerSize;  // per owned pixel: its owner's size (capped: budget + 1)
+};
+Result<GrownLane> growLane(const LabImage& lab, const std::vector<Seed>& seeds,
+                           const GrowthParams& params, int lane, int lanes,
+                           const GrowthProgress& progress = nullptr);
+Result<OverlappingRegions> mergeLanes(const std::vector<Seed>& seeds, int width, int height,
+                                      std::vector<GrownLane>& lanes, Ownership& ownership);
 
 struct FlatRegions {
   LabelImage labels;                  // dense ids 0..N-1 in raster order, 4-connected
@@ -472,6 +497,20 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
                                   const AbstractStyle* style = nullptr,
                                   const PaletteResult* palette = nullptr,
                                   const GrowthProgress& progress = nullptr);
+
+// abstractImage in two steps, for hosts that grow the lanes in separate
+// workers (the web page): growAbstractionLane places the seeds and grows lane
+// `lane` of `lanes` with the parameters' growth settings (growth-threads is
+// not read: `lanes` says how the regions are dealt); abstractImageFromLanes
+// takes all lanes (grown from the same photo and parameters), merges them
+// (mergeLanes) and renders as abstractImage does, with the same result. The
+// rdp and fourier styles trace regions while they grow: InvalidArgument.
+// The timings' growth field is the merge only.
+Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& params, int lane,
+                                      int lanes, const GrowthProgress& progress = nullptr);
+Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamSet& params,
+                                           const AbstractStyle* style, const PaletteResult* palette,
+                                           std::vector<GrownLane>& lanes);
 
 SeedParams seedParamsFrom(const ParamSet& params);
 GrowthParams growthParamsFrom(const ParamSet& params);
