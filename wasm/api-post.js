@@ -4,19 +4,30 @@
 Module['decodeImage'] = function (bytes, maxPixels) {
   return Module['decodeImageRaw'](bytes, maxPixels === undefined ? null : maxPixels);
 };
+// Calls run(cb) with a progress callback for the engine: onProgress wrapped
+// so that an exception from it is kept and thrown after the engine returns,
+// never through the engine's frames (a non-function is passed as is, for the
+// engine to refuse).
+function withProgress(onProgress, run) {
+  if (typeof onProgress !== 'function') return run(onProgress === undefined ? null : onProgress);
+  let thrown = null;
+  const r = run((done, total) => {
+    if (thrown) return;
+    try { onProgress(done, total); } catch (e) { thrown = { e }; }
+  });
+  if (thrown) throw thrown.e;
+  return r;
+}
 // abstract(photo, style?, values?, reference?, onProgress?): region-growth
 // abstraction (bindings.cpp); photo: image bytes or {pixels, width, height};
 // onProgress(done, total) is called with the regions grown so far.
-// An exception from onProgress is kept and thrown after the engine returns,
-// never through the engine's frames.
 Module['abstract'] = function (photo, style, values, reference, onProgress) {
   const opt = (v) => (v === undefined ? null : v);
-  let thrown = null;
-  const cb = typeof onProgress !== 'function' ? opt(onProgress) : (done, total) => {
-    if (thrown) return;
-    try { onProgress(done, total); } catch (e) { thrown = { e }; }
-  };
-  const r = Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb);
-  if (thrown) throw thrown.e;
-  return r;
+  return withProgress(onProgress, (cb) => Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb));
+};
+// abstractLane(photo, values, lane, lanes, onProgress?): one lane of the
+// abstraction's region growth (for a worker of its own); its result goes to
+// Session.abstractFromLanes together with the other lanes.
+Module['abstractLane'] = function (photo, values, lane, lanes, onProgress) {
+  return withProgress(onProgress, (cb) => Module['abstractLaneRaw'](photo, values === undefined ? null : values, lane, lanes, cb));
 };

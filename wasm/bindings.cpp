@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <new>
 #include <string>
 #include <vector>
@@ -256,8 +257,104 @@ wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std
   return out;
 }
 
+// ---- lanes grown in separate workers (region_growth.h growAbstractionLane) --
+// A lane result in JS: {lane, lanes, owner: Int32Array (per pixel, region id
+// or -1), ownerSize: Int32Array (per pixel, 0 where unowned), sizes: Int32Array,
+// baseline: Float32Array, capped, hidden: Uint8Array (the lane's regions in
+// lane order), visited, touched, numHidden, numCapped}. Sizes fit 32 bits:
+// at most the pixel limit + 1.
+template <typename T>
+val typedOut(const std::vector<T>& v) {
+  return val(emscripten::typed_memory_view(v.size(), v.data())).call<val>("slice");
+}
+template <typename T>
+std::vector<T> typedIn(const val& o, const char* key, const char* type) {
+  val a = o[key];
+  if (!a.instanceof (val::global(type)))
+    throwJsError(std::string("lane result: '") + key + "' must be a " + type);
+  return emscripten::convertJSArrayToNumberVector<T>(a);
+}
+double numberIn(const val& o, const char* key) {
+  val v = o[key];
+  if (!v.isNumber() || !std::isfinite(v.as<double>()) || v.as<double>() < 0)
+    throwJsError(std::string("lane result: '") + key + "' must be a number >= 0");
+  return v.as<double>();
+}
+
+val laneToJs(const wt::GrownLane& g) {
+  val o = val::object();
+  o.set("lane", g.lane);
+  o.set("lanes", g.lanes);
+  o.set("owner", typedOut(g.owner));
+  std::vector<int32_t> ownerSize(g.owner.size(), 0);
+  for (size_t p = 0; p < g.owner.size(); ++p)
+    if (g.owner[p] >= 0) ownerSize[p] = int32_t(g.ownerSize[p]);
+  o.set("ownerSize", typedOut(ownerSize));
+  const wt::OverlappingRegions& R = g.regions;
+  o.set("sizes", typedOut(std::vector<int32_t>(R.sizes.begin(), R.sizes.end())));
+  o.set("baseline", typedOut(R.baseline));
+  o.set("capped", typedOut(R.capped));
+  o.set("hidden", typedOut(R.hidden));
+  o.set("visited", double(R.visited));
+  o.set("touched", double(R.touched));
+  o.set("numHidden", R.numHidden);
+  o.set("numCapped", R.numCapped);
+  return o;
+}
+
+wt::GrownLane laneFromJs(const val& o) {
+  if (o.typeOf().as<std::string>() != "object" || o.isNull())
+    throwJsError("a lane result must be an object (from abstractLane)");
+  wt::GrownLane g;
+  g.lane = int(numberIn(o, "lane"));
+  g.lanes = int(numberIn(o, "lanes"));
+  g.owner = typedIn<int32_t>(o, "owner", "Int32Array");
+  std::vector<int32_t> ownerSize = typedIn<int32_t>(o, "ownerSize", "Int32Array");
+  if (ownerSize.size() != g.owner.size())
+    throwJsError("lane result: owner and ownerSize differ in length");
+  g.ownerSize.assign(ownerSize.size(), std::numeric_limits<int64_t>::max());
+  for (size_t p = 0; p < ownerSize.size(); ++p)
+    if (g.owner[p] >= 0) g.ownerSize[p] = ownerSize[p];
+  wt::OverlappingRegions& R = g.regions;
+  std::vector<int32_t> sizes = typedIn<int32_t>(o, "sizes", "Int32Array");
+  for (int32_t v : sizes)
+    if (v < 0) throwJsError("lane result: a region size is negative");
+  R.sizes.assign(sizes.begin(), sizes.end());
+  R.baseline = typedIn<float>(o, "baseline", "Float32Array");
+  R.capped = typedIn<uint8_t>(o, "capped", "Uint8Array");
+  R.hidden = typedIn<uint8_t>(o, "hidden", "Uint8Array");
+  R.visited = int64_t(numberIn(o, "visited"));
+  R.touched = int64_t(numberIn(o, "touched"));
+  R.numHidden = int(numberIn(o, "numHidden"));
+  R.numCapped = int(numberIn(o, "numCapped"));
+  return g;
+}
+
+// A JS progress callback (or undefined/null: none) as the engine's hook.
+wt::GrowthProgress progressFromJs(const val& fn, const std::string& what) {
+  if (fn.typeOf().as<std::string>() == "function")
+    return [&fn](int done, int total) { fn(done, total); };
+  if (!fn.isUndefined() && !fn.isNull())
+    throwJsError(what + ": the progress callback must be a function");
+  return nullptr;
+}
+
+val abstractLaneFree(const val& photo, const val& values, const val& lane, const val& lanes,
+                     const val& onProgress) {
+  return guarded([&] {
+    wt::ParamSet params;
+    paramsFromJs(values, params);
+    wt::ImageRGBA8 img = imageFromJs(photo, params, "photo");
+    auto g = wt::growAbstractionLane(img, params, intArg(lane, "lane"), intArg(lanes, "lanes"),
+                                     progressFromJs(onProgress, "abstractLane"));
+    throwIfError(g.status());
+    return laneToJs(g.value());
+  });
+}
+
 val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val& values,
-                    const val& reference, const val& onProgress = val::undefined()) {
+                    const val& reference, const val& onProgress = val::undefined(),
+                    const val& laneResults = val::undefined()) {
   wt::ParamSet params;
   paramsFromJs(values, params);
   std::string styleName = params.getChoice("style");
@@ -281,12 +378,18 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
   }
   // Growth progress to JS (regions grown, of all), from inside the one call:
   // the worker posts it to the page while the call goes on.
-  wt::GrowthProgress progress = nullptr;
-  if (onProgress.typeOf().as<std::string>() == "function")
-    progress = [&onProgress](int done, int total) { onProgress(done, total); };
-  else if (!onProgress.isUndefined() && !onProgress.isNull())
-    throwJsError("abstract: the progress callback must be a function");
-  auto result = wt::abstractImage(photo, params, &style.value(), &palette, progress);
+  const wt::GrowthProgress progress = progressFromJs(onProgress, "abstract");
+  std::vector<wt::GrownLane> lanes;
+  const bool fromLanes = !laneResults.isUndefined();
+  if (fromLanes) {
+    if (!val::global("Array").call<bool>("isArray", laneResults))
+      throwJsError("abstractFromLanes: lanes must be an array of lane results");
+    const int n = laneResults["length"].as<int>();
+    for (int i = 0; i < n; ++i) lanes.push_back(laneFromJs(laneResults[i]));
+  }
+  auto result = fromLanes
+                    ? wt::abstractImageFromLanes(photo, params, &style.value(), &palette, lanes)
+                    : wt::abstractImage(photo, params, &style.value(), &palette, progress);
   throwIfError(result.status());
   const wt::Abstraction& a = result.value();
   const bool shapes =
@@ -528,6 +631,15 @@ class SessionJs {
       return abstractionToJs(s_.photo(), style, values, reference);
     });
   }
+  // The same from lanes grown elsewhere (Module.abstractLane on this photo
+  // with the same values; not for rdp/fourier).
+  val abstractFromLanes(const val& style, const val& values, const val& reference,
+                        const val& lanes) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      return abstractionToJs(s_.photo(), style, values, reference, val::undefined(), lanes);
+    });
+  }
   // The same, calling onProgress(done, total) as regions finish growing.
   val abstractWithProgress(const val& style, const val& values, const val& reference,
                            const val& onProgress) {
@@ -626,6 +738,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("reportJson", &SessionJs::reportJson)
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
+      .function("abstractFromLanes", &SessionJs::abstractFromLanes)
       .function("setFeatures", &SessionJs::setFeatures)
       .function("loadFeatures", &SessionJs::loadFeatures)
       .function("clearFeatures", &SessionJs::clearFeatures)
@@ -633,4 +746,5 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("bestAssignment", &SessionJs::bestAssignment)
       .function("restoreBest", &SessionJs::restoreBest);
   emscripten::function("abstractRaw", &abstractFree);
+  emscripten::function("abstractLaneRaw", &abstractLaneFree);
 }

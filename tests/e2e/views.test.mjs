@@ -7,7 +7,9 @@ import path from 'node:path';
 import { readFileSync } from 'node:fs';
 import { inflateSync } from 'node:zlib';
 import { openApp } from './support.mjs';
-import { fixtures, root } from '../node/support.mjs';
+import { fixtures, root, loadModule } from '../node/support.mjs';
+
+const M = await loadModule();
 
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 const runs = async (page) => Number(await page.getAttribute('body', 'data-abstract-runs') || 0);
@@ -213,7 +215,16 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   assert.ok(changed > 500, `modal colours differ from the photo (${changed} pixels)`);
   assert.match(await page.textContent('#abstract-status'), /modal: \d+ seeds/);
   const [pngDl] = await Promise.all([page.waitForEvent('download'), page.click('#abstract-export-png')]);
-  assert.deepEqual(decodePng(readFileSync(await pngDl.path())), modal, 'the PNG is the shown result');
+  const pngBytes = readFileSync(await pngDl.path());
+  assert.deepEqual(decodePng(pngBytes), modal, 'the PNG is the shown result');
+  // The worker grew the regions in lanes, one lane worker per core (this
+  // machine's Chromium reports its cores); the PNG is byte for byte the
+  // one-lane result of the same module in node.
+  const lanes = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
+  if (lanes > 1) assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+  t.diagnostic(`abstraction lanes in the page: ${lanes}`);
+  assert.ok(Buffer.from(M.abstract(readFileSync(path.join(fixtures, 'small.png')), 'modal', {}).png).equals(pngBytes),
+    'the lanes give the one-lane PNG');
   assert.equal(await page.isDisabled('#abstract-export-svg'), true, 'no SVG for modal colours');
 
   // The before/after split works in this mode too (the divider drags; the picture is not clickable).

@@ -196,3 +196,89 @@ test('worker: abstract request replies with pixels, PNG, SVG and report; errors 
   req('segment', {});
   assert.equal(out.filter((m) => m.type === 'segmented').length, 1);
 });
+
+test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result; errors reply', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  // Lane workers in-process: each request runs a lane core on the same module;
+  // `hold` keeps the replies back until released (to change the photo meanwhile).
+  let hold = null;
+  const lanes = {
+    count: 3,
+    run(request, onProgress) {
+      return new Promise((resolve, reject) => {
+        const go = () => createLaneCore(M, (m) => {
+          if (m.type === 'progress') onProgress(m.done, m.total);
+          else if (m.type === 'lane') resolve(m.result);
+          else reject(new Error(m.message));
+        }).handle(Object.assign({ id: 1 }, request));
+        if (hold) hold.push(go); else go();
+      });
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, { schedule: () => {}, frameMs: 0, lanes });
+  const plain = createWorkerCore(M, () => {}, Protocol, { schedule: () => {}, frameMs: 0 });
+  let id = 1;
+  const ask = async (type, fields) => {
+    const n = id++;
+    core.handle(Protocol.request(type, n, fields));
+    for (let i = 0; i < 200 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));
+    return out.find((m) => m.id === n);
+  };
+  const photo = readFileSync(path.join(root, 'web/samples/chelsea.png'));
+  await ask('load', { bytes: new Uint8Array(small).buffer });
+  plain.handle(Protocol.request('load', 1, { bytes: new Uint8Array(small).buffer }));
+  for (const style of ['modal', 'bw', 'rdp']) {
+    const before = out.length;
+    const r = await ask('abstract', { style, values: {} });
+    assert.equal(r.type, 'abstracted', r.message);
+    assert.equal(r.report.lanes, style === 'rdp' ? 1 : 3, `${style}: lanes`);
+    const one = plain.session.abstract(style, {}, null);
+    assert.deepEqual(new Uint8Array(r.pixels), one.pixels, `${style}: the lanes give the one-lane picture`);
+    assert.equal(r.report.regionsAfterFlattening, one.report.regionsAfterFlattening);
+    const prog = out.slice(before).filter((m) => m.type === 'abstractProgress' && m.request === r.id);
+    assert.ok(prog.length >= 1 && prog.at(-1).done === prog.at(-1).total, JSON.stringify(prog.at(-1)));
+  }
+  // growth-threads given: one lane, as asked.
+  assert.equal((await ask('abstract', { style: 'modal', values: { 'growth-threads': 2 } })).report.lanes, 1);
+  // A bad value is refused by the lanes, a bad reference before they start.
+  let r = await ask('abstract', { style: 'modal', values: { 'growth-k': -1 } });
+  assert.equal(r.type, 'error');
+  assert.match(r.message, /growth-k/);
+  r = await ask('abstract', { style: 'palette', values: {}, reference: new Uint8Array([1, 2, 3]).buffer });
+  assert.equal(r.type, 'error');
+  assert.match(r.message, /^reference image: /);
+  // A new photo while the lanes grow: that abstraction fails, nothing mixes.
+  hold = [];
+  const n = id++;
+  core.handle(Protocol.request('abstract', n, { style: 'modal', values: {} }));
+  await ask('load', { bytes: new Uint8Array(photo).buffer });
+  const held = hold;
+  hold = null;
+  held.forEach((go) => go());
+  for (let i = 0; i < 200 && !out.some((m) => m.id === n); ++i) await new Promise((res) => setTimeout(res, 5));
+  r = out.find((m) => m.id === n);
+  assert.equal(r.type, 'error');
+  assert.match(r.message, /photo changed/);
+});
+
+test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstract; bad lane sets refused', () => {
+  const s = new M.Session();
+  s.loadImage(small);
+  const L = 2;
+  const lanes = [1, 0].map((l) => M.abstractLane(small, {}, l, L));
+  assert.ok(lanes[0].owner instanceof Int32Array && lanes[0].owner.length === 64 * 43);
+  const a = s.abstractFromLanes('modal', {}, null, lanes);
+  assert.deepEqual(a.pixels, M.abstract(small, 'modal', {}).pixels);
+  const bad = (ls, re) => assert.throws(() => s.abstractFromLanes('modal', {}, null, ls),
+    (e) => e instanceof Error && re.test(e.message), re.source);
+  bad([lanes[0]], /lanes 0\.\.0 of 1/);
+  bad([lanes[0], lanes[0]], /each once/);
+  bad([lanes[0], { ...lanes[1], owner: [1, 2] }], /'owner' must be a Int32Array/);
+  bad([lanes[0], { ...lanes[1], owner: lanes[1].owner.slice(1) }], /differ in length/);
+  bad('nope', /must be an array/);
+  assert.throws(() => s.abstractFromLanes('rdp', {}, null, lanes), /rdp and fourier/);
+  assert.throws(() => M.abstractLane(small, {}, 2, 2), /lane 2 is not in \[0, 1\]/);
+  assert.throws(() => M.abstractLane(small, { hops: 0 }, 0, 2), /hops/);
+  s.delete();
+});

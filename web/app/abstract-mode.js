@@ -115,7 +115,8 @@ export function initAbstractMode(app) {
       const rep = r.report;
       status(`${rep.style}: ${rep.seeds} seeds, ${rep.regionsBeforeFlattening} regions → ` +
         `${rep.regionsAfterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
-        `visited (×${rep.averageOverlap.toFixed(0)} overlap), ${(rep.timings.abstract / 1000).toFixed(2)} s.`);
+        `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
+        `${((performance.now() - started) / 1000).toFixed(2)} s.`);
       showPalette(rep.palette);
       setState('done');
       document.body.dataset.abstractRuns = String(Number(document.body.dataset.abstractRuns || 0) + 1);

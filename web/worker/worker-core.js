@@ -5,6 +5,16 @@
 //   post(msg, transfer)  sends a message to the page
 //   env.now()            milliseconds (performance.now in the worker)
 //   env.schedule(fn)     runs fn after pending messages (setTimeout 0 in the worker)
+//   env.lanes            optional: {count, run(request, onProgress) -> Promise<lane
+//                        result>}, the region-growth lanes of an abstraction grown
+//                        in parallel (worker.js: one lane worker per core, running
+//                        createLaneCore below); request = {pixels: ArrayBuffer,
+//                        width, height, values, lane, lanes}
+//
+// createLaneCore(Module, post) -> {handle(msg)}: a lane worker's logic. Request
+// {id, pixels, width, height, values, lane, lanes}; replies {id, type:
+// 'progress', done, total}, then {id, type: 'lane', result} or {id, type:
+// 'error', message}.
 //
 // The optimiser runs in slices of about env.sliceMs (10 ms): each slice is
 // session.step(budget) with a budget in region visits, adapted from the
@@ -25,6 +35,7 @@
     let lastFrame = -Infinity;
     let frameCost = 0;         // ms the last result frame took to render and send
     let view = 'result';
+    let photoGen = 0;          // counts photos, so a lane result never meets another photo
 
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
@@ -87,11 +98,13 @@
     const handlers = {
       load(msg) {
         session.loadImage(new Uint8Array(msg.bytes));
+        ++photoGen;
         running = false;
         sendFrameOriginal(msg.id, 'loaded');
       },
       setImage(msg) {
         session.setImage(new Uint8Array(msg.pixels), msg.width, msg.height);
+        ++photoGen;
         running = false;
         sendFrameOriginal(msg.id, 'loaded');
       },
@@ -156,16 +169,49 @@
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
           throw new Error('abstract: reference must be the image file\'s bytes (ArrayBuffer)');
+        const values = msg.values || {};
+        const reference = msg.reference != null ? new Uint8Array(msg.reference) : null;
         let lastSent = -Infinity;
-        const r = session.abstractWithProgress(msg.style, msg.values || {},
-          msg.reference != null ? new Uint8Array(msg.reference) : null, (done, total) => {
-            const t = now();
-            if (done < total && t - lastSent < 100) return;
-            lastSent = t;
-            send('abstractProgress', 0, { request: msg.id, done, total });
-          });
-        send('abstracted', msg.id, { width: r.width, height: r.height, pixels: r.pixels.buffer,
-          png: r.png.buffer, svg: r.svg, report: r.report }, [r.pixels.buffer, r.png.buffer]);
+        const progress = (done, total) => {
+          const t = now();
+          if (done < total && t - lastSent < 100) return;
+          lastSent = t;
+          send('abstractProgress', 0, { request: msg.id, done, total });
+        };
+        const reply = (r, lanes) => {
+          r.report.lanes = lanes;
+          send('abstracted', msg.id, { width: r.width, height: r.height, pixels: r.pixels.buffer,
+            png: r.png.buffer, svg: r.svg, report: r.report }, [r.pixels.buffer, r.png.buffer]);
+        };
+        const lanes = laneCount(msg.style, values);
+        if (lanes <= 1) {
+          reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
+          return;
+        }
+        // The same result from `lanes` lane workers (region_growth.h
+        // growAbstractionLane / abstractImageFromLanes); the reply comes later.
+        // Fail fast: the lanes check the values before growing; the reference
+        // is only read at the end, so it is checked here.
+        if (msg.style === 'palette') {
+          if (!reference) throw new Error('the palette style needs a reference image');
+          try { Module.decodeImage(reference); } catch (e) { throw new Error(`reference image: ${e.message}`); }
+        }
+        const gen = photoGen;
+        const photo = session.render('original');
+        const done = new Array(lanes).fill(0), total = new Array(lanes).fill(0);
+        Promise.all(Array.from({ length: lanes }, (_, lane) => env.lanes.run(
+          { pixels: photo.buffer.slice(0), width: session.width(), height: session.height(), values, lane, lanes },
+          (d, t) => {
+            done[lane] = d;
+            total[lane] = t;
+            const sum = (a) => a.reduce((x, y) => x + y, 0);
+            if (total.every((t) => t > 0)) progress(sum(done), sum(total));
+          }))).then((results) => {
+          if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
+          reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
+        }).catch((e) => {
+          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal: false });
+        });
       },
       export(msg) {
         if (msg.format === 'png') {
@@ -224,6 +270,16 @@
         if (!exact) start();
       },
     };
+    // Lanes for an abstraction: one per lane worker, none for the outline
+    // styles (they trace regions while they grow) or when growth-threads is
+    // given, and fewer for big photos (each lane holds its own copy: about
+    // 60 bytes per pixel, at most 8 M pixel-lanes in all).
+    function laneCount(style, values) {
+      if (!env || !env.lanes || env.lanes.count <= 1) return 1;
+      if (style === 'rdp' || style === 'fourier' || values['growth-threads'] !== undefined) return 1;
+      const pixels = session.width() * session.height();
+      return Math.max(1, Math.min(env.lanes.count, Math.floor(8e6 / Math.max(1, pixels))));
+    }
     function int32From(buf, what) {
       if (!(buf instanceof ArrayBuffer) || buf.byteLength % 4) throw new Error(`${what} must be an ArrayBuffer of 32-bit ids`);
       return new Int32Array(buf);
@@ -256,6 +312,25 @@
       session,
     };
   }
-  if (typeof module === 'object' && module.exports) module.exports = { createWorkerCore };
-  else root.createWorkerCore = createWorkerCore;
+
+  function createLaneCore(Module, post) {
+    return {
+      handle(msg) {
+        try {
+          const result = Module.abstractLane({ pixels: new Uint8Array(msg.pixels), width: msg.width, height: msg.height },
+            msg.values || {}, msg.lane, msg.lanes, (done, total) => post({ id: msg.id, type: 'progress', done, total }));
+          post({ id: msg.id, type: 'lane', result },
+            [result.owner.buffer, result.ownerSize.buffer, result.sizes.buffer]);
+        } catch (e) {
+          post({ id: msg.id, type: 'error', message: e instanceof Error ? e.message : String(e) });
+        }
+      },
+    };
+  }
+
+  if (typeof module === 'object' && module.exports) module.exports = { createWorkerCore, createLaneCore };
+  else {
+    root.createWorkerCore = createWorkerCore;
+    root.createLaneCore = createLaneCore;
+  }
 })(typeof self !== 'undefined' ? self : globalThis);

@@ -8,9 +8,40 @@ const queue = [];
 let core = null;
 self.onmessage = (e) => (core ? core.handle(e.data) : queue.push(e.data));
 
+// Region-growth lanes in parallel: one lane worker (lane-worker.js) per core,
+// up to 8, started on first use; they end with this worker (Cancel replaces it).
+const laneWorkers = [];
+let laneSeq = 0;
+const lanes = {
+  count: Math.max(1, Math.min(8, (self.navigator && self.navigator.hardwareConcurrency) || 1)),
+  run(request, onProgress) {
+    const id = ++laneSeq;
+    const w = laneWorkers[request.lane] ||
+      (laneWorkers[request.lane] = new Worker(base + 'worker/lane-worker.js'));
+    return new Promise((resolve, reject) => {
+      const onMessage = (e) => {
+        const m = e.data;
+        if (!m || m.id !== id) return;
+        if (m.type === 'progress') { onProgress(m.done, m.total); return; }
+        w.removeEventListener('message', onMessage);
+        w.removeEventListener('error', onError);
+        if (m.type === 'lane') resolve(m.result); else reject(new Error(m.message));
+      };
+      const onError = (e) => {
+        w.removeEventListener('message', onMessage);
+        w.removeEventListener('error', onError);
+        reject(new Error('a region-growth lane worker failed: ' + (e.message || 'unknown error')));
+      };
+      w.addEventListener('message', onMessage);
+      w.addEventListener('error', onError);
+      w.postMessage(Object.assign({ id }, request), [request.pixels]);
+    });
+  },
+};
+
 createWholetone({ locateFile: (p) => base + 'engine/' + p }).then((Module) => {
   core = createWorkerCore(Module, (msg, transfer) => self.postMessage(msg, transfer || []),
-    WholetoneProtocol);
+    WholetoneProtocol, { lanes });
   core.ready();
   while (queue.length) core.handle(queue.shift());
 }, (err) => {

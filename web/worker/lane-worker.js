@@ -1,0 +1,18 @@
+// lane-worker.js - a region-growth lane worker (started by worker.js): loads
+// the wasm module and wires messages to createLaneCore in worker-core.js.
+/* global importScripts, createWholetone, createLaneCore */
+const base = self.location.href.replace(/worker\/lane-worker\.js.*$/, '');
+importScripts(base + 'worker/worker-core.js', base + 'engine/wholetone.js');
+
+const queue = [];
+let core = null;
+self.onmessage = (e) => (core ? core.handle(e.data) : queue.push(e.data));
+
+createWholetone({ locateFile: (p) => base + 'engine/' + p }).then((Module) => {
+  core = createLaneCore(Module, (msg, transfer) => self.postMessage(msg, transfer || []));
+  while (queue.length) core.handle(queue.shift());
+}, (err) => {
+  for (const m of queue) self.postMessage({ id: m.id, type: 'error', message: 'the engine failed to load: ' + (err && err.message ? err.message : String(err)) });
+  queue.length = 0;
+  self.onmessage = (e) => self.postMessage({ id: e.data.id, type: 'error', message: 'the engine failed to load' });
+});
