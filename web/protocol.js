@@ -27,9 +27,13 @@
 //                                                   fourier|bw|palette, values = registry
 //                                                   parameters (group "regiongrowth"),
 //                                                   reference = image bytes (ArrayBuffer)
-//                                                   for the palette style. One blocking
-//                                                   call: the page cancels it by replacing
-//                                                   the worker. The session is unchanged.
+//                                                   for the palette style. The worker grows
+//                                                   the regions in lane workers (one per
+//                                                   core; not for rdp/fourier, nor when
+//                                                   values set growth-threads) or in one
+//                                                   blocking call; the page cancels it by
+//                                                   replacing the worker. The session is
+//                                                   unchanged. report.lanes: lanes used.
 //   setFeatures {values: ArrayBuffer (Int32), width, height}  high-level feature map
 //                                                   (paper section 2; negative = none);
 //                                                   takes effect at the next segment

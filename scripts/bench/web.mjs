@@ -1,7 +1,9 @@
 // web.mjs - the studio's speed in Debian's Chromium (a benchmark, not a test):
 //   photo chosen -> first black-and-white frame on screen (481x321, 1024x680,
 //   mean shift included); slider change -> first updated frame; the longest
-//   main-thread task while optimising; the .wasm + JS size gzipped.
+//   main-thread task while optimising; the .wasm + JS size gzipped; the exact
+//   region-growth abstraction of the 481x321 tiger in one lane vs the worker's
+//   lane workers (one per core), which must give the same PNG.
 //   node scripts/bench/web.mjs [reps]
 import { chromium } from 'playwright-core';
 import { mkdtempSync, readFileSync, readdirSync, statSync, writeFileSync, mkdirSync } from 'node:fs';
@@ -63,6 +65,43 @@ async function sliderLatency() {
   return { latency: t1 - t0, longest };
 }
 
+// Region-growth abstraction (GI 2020, exact: no budget) of the tiger at
+// 481x321 in a worker of the page's own kind, side by side: one lane in the
+// worker (growth-threads 1) vs the worker's lane workers (one per core).
+async function abstractionInWorker(file) {
+  const b64 = readFileSync(file).toString('base64');
+  return page.evaluate(async (data) => {
+    const bytes = Uint8Array.from(atob(data), (c) => c.charCodeAt(0)).buffer;
+    const w = new Worker('worker/worker.js');
+    let nextId = 1;
+    const pending = new Map();
+    const ready = new Promise((res) => pending.set(0, res));
+    w.onmessage = (e) => {
+      const m = e.data;
+      if (m.type === 'abstractProgress' || m.type === 'progress' || m.type === 'frame') return;
+      const p = pending.get(m.id);
+      if (p) { pending.delete(m.id); p(m); }
+    };
+    const call = (type, fields) => new Promise((res) => {
+      const id = nextId++;
+      pending.set(id, res);
+      w.postMessage(Object.assign({ v: 1, id, type }, fields));
+    });
+    await ready;
+    await call('load', { bytes });
+    const out = {};
+    for (const [name, values] of [['oneLane', { 'growth-threads': 1 }], ['lanes', {}]]) {
+      const t0 = performance.now();
+      const r = await call('abstract', { style: 'modal', values });
+      if (r.type !== 'abstracted') throw new Error(r.message);
+      out[name] = { ms: performance.now() - t0, lanes: r.report.lanes, visited: r.report.pixelsVisited,
+        png: Array.from(new Uint8Array(r.png)).reduce((h, v) => (h * 31 + v) >>> 0, 7) };
+    }
+    w.terminate();
+    return out;
+  }, b64);
+}
+
 const results = { small: [], large: [], slider: [], longest: [] };
 for (let i = 0; i < reps; ++i) {
   results.small.push(await firstFrame(path.join(dataDir, 'bsds_3096.jpg')));
@@ -76,11 +115,13 @@ for (let i = 0; i < reps; ++i) {
   results.slider.push(s.latency);
   results.longest.push(s.longest);
 }
+const abstraction = await abstractionInWorker(path.join(dataDir, 'bsds_108005.jpg'));
+if (abstraction.oneLane.png !== abstraction.lanes.png) throw new Error('lanes changed the abstraction');
 await context.close();
 server.close();
 
 const gz = (f) => gzipSync(readFileSync(path.join(root, 'web', f)), { level: 9 }).length;
-const webJs = ['protocol.js', 'worker/worker.js', 'worker/worker-core.js',
+const webJs = ['protocol.js', 'worker/worker.js', 'worker/lane-worker.js', 'worker/worker-core.js',
   ...readdirSync(path.join(root, 'web/app')).filter((f) => f.endsWith('.js')).map((f) => `app/${f}`)];
 const size = { wasm: gz('engine/wholetone.wasm'), engineJs: gz('engine/wholetone.js'),
   pageJs: webJs.reduce((a, f) => a + gz(f), 0),
@@ -92,8 +133,11 @@ const summary = {
   'longest main-thread task while optimising (goal < 50 ms)': Math.max(...results.longest),
   'wasm + engine JS gzipped, KB (goal < 400)': (size.wasm + size.engineJs) / 1024,
   'page JS gzipped, KB': size.pageJs / 1024,
+  'abstraction, tiger 481x321, exact, 1 lane in the worker, ms': abstraction.oneLane.ms,
+  [`abstraction, same, ${abstraction.lanes.lanes} lane workers, ms`]: abstraction.lanes.ms,
+  'abstraction speed-up from the lane workers (same PNG)': abstraction.oneLane.ms / abstraction.lanes.ms,
 };
 console.log('\nwholetone studio in Chromium (medians of', reps, 'runs)');
 for (const [k, v] of Object.entries(summary)) console.log(`  ${k.padEnd(72)} ${v.toFixed(1)}`);
 mkdirSync(path.join(root, 'bench-results'), { recursive: true });
-writeFileSync(path.join(root, 'bench-results', `web-${Date.now()}.json`), JSON.stringify({ results, size, summary }, null, 1));
+writeFileSync(path.join(root, 'bench-results', `web-${Date.now()}.json`), JSON.stringify({ results, size, abstraction, summary }, null, 1));
