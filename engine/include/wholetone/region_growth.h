@@ -26,8 +26,13 @@
 //                          region thresholded on its own); paletteFromImage
 //                          (k-means) + renderPalette (nearest palette colour
 //                          to each region's average colour).
+//   growOwnedRegions  3.2+3.3 growth and ownership in independent lanes
+//                          (threads natively; growLane / mergeLanes for hosts
+//                          that grow lanes elsewhere, such as the page's lane
+//                          workers): the same ownership map for any lane count.
 //   abstractImage          all of the above driven by a ParamSet (registry
-//                          group "regiongrowth"), with per-stage timings.
+//                          group "regiongrowth"), with per-stage timings and
+//                          optional progress (regions grown).
 //   segmentRegionGrowth    the flattened regions as a LabelImage (dense ids,
 //                          4-connected), for `--method regiongrowth`.
 //
