@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <new>
 #if WT_HAVE_THREADS
 #include <atomic>
+#include <system_error>
 #include <thread>
 #endif
 
@@ -745,8 +747,10 @@ Result<GrownLane> growLaneChecked(const LabImage& lab, const std::vector<Seed>& 
     out.regions = grown.take();
     sink.own.release(out.owner, out.ownerSize);
     return out;
-  } catch (const std::bad_alloc&) {
+  } catch (const std::bad_alloc&) {  // never thrown across a thread
     return tooLarge("region growth ran out of memory (try fewer growth threads)");
+  } catch (const std::exception& e) {
+    return Status(StatusCode::Internal, std::string("region growth failed: ") + e.what());
   }
 }
 
@@ -893,7 +897,12 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
       for (int l; (l = next.fetch_add(1)) < lanes;) runLane(l);
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < nThreads; ++t) pool.emplace_back(work);
+    try {
+      for (int t = 1; t < nThreads; ++t) pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      // No more threads available: the ones started (and this one) take
+      // every lane; the result does not depend on how many ran.
+    }
     work();
     for (auto& th : pool) th.join();
   }

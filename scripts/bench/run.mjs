@@ -68,7 +68,7 @@ const results = [];
 const fmt = (x) => (x === undefined || x === null ? '-' : x >= 100 ? x.toFixed(0) : x.toFixed(2));
 console.log(`wholetone benchmark: ${reps} repetitions, medians in ms (lower is better)\n`);
 console.log(['stage', 'input', 'native', 'wasm', 'wasm/native', 'peer', 'peer ms', 'ours/peer']
-  .map((h, i) => (i < 2 ? h.padEnd(i ? 30 : 22) : h.padStart(12))).join(''));
+  .map((h, i) => (i < 2 ? h.padEnd(i ? 30 : 34) : h.padStart(12))).join(''));
 for (const stage of stages) {
   const inputs = typeof stage.inputs === 'function' ? stage.inputs({ resized1024, dataDir })
     : (stage.photos || []).map((p) => ({ label: p, path: path.join(dataDir, p) }));
@@ -95,8 +95,8 @@ for (const stage of stages) {
         : ['', '', '', '', ''];
       const ratio = p.ms ? (p.compare ?? row.native) / p.ms : undefined;
       console.log([...cells, p.name ?? '-', fmt(p.ms), fmt(ratio)]
-        .map((c, i) => String(c).slice(0, i < 2 ? (i ? 29 : 21) : 12)
-          [i < 2 ? 'padEnd' : 'padStart'](i < 2 ? (i ? 30 : 22) : 12)).join(''));
+        .map((c, i) => String(c).slice(0, i < 2 ? (i ? 29 : 33) : 12)
+          [i < 2 ? 'padEnd' : 'padStart'](i < 2 ? (i ? 30 : 34) : 12)).join(''));
     });
   }
 }
