@@ -25,9 +25,11 @@ Module['abstract'] = function (photo, style, values, reference, onProgress) {
   const opt = (v) => (v === undefined ? null : v);
   return withProgress(onProgress, (cb) => Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb));
 };
-// abstractLane(photo, values, lane, lanes, onProgress?): one lane of the
-// abstraction's region growth (for a worker of its own); its result goes to
+// abstractLane(photo, style, values, lane, lanes, onProgress?): one lane of
+// the abstraction's region growth for that style (for a worker of its own;
+// rdp/fourier lanes carry their traced shapes); its result goes to
 // Session.abstractFromLanes together with the other lanes.
-Module['abstractLane'] = function (photo, values, lane, lanes, onProgress) {
-  return withProgress(onProgress, (cb) => Module['abstractLaneRaw'](photo, values === undefined ? null : values, lane, lanes, cb));
+Module['abstractLane'] = function (photo, style, values, lane, lanes, onProgress) {
+  const opt = (v) => (v === undefined ? null : v);
+  return withProgress(onProgress, (cb) => Module['abstractLaneRaw'](photo, opt(style), opt(values), lane, lanes, cb));
 };

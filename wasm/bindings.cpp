@@ -228,6 +228,19 @@ void paramsFromJs(const val& values, wt::ParamSet& params) {
   }
 }
 
+// The abstraction style: the argument (a name, or undefined/null for the
+// parameters' "style").
+wt::AbstractStyle styleFromJs(const val& styleArg, const wt::ParamSet& params) {
+  std::string name = params.getChoice("style");
+  if (!styleArg.isUndefined() && !styleArg.isNull()) {
+    if (!styleArg.isString()) throwJsError("style must be a string (modal|rdp|fourier|bw|palette)");
+    name = styleArg.as<std::string>();
+  }
+  auto style = wt::parseAbstractStyle(name);
+  throwIfError(style.status());
+  return style.value();
+}
+
 // Encoded bytes (decoded with the max-pixels limit) or {pixels, width, height}.
 wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std::string& what) {
   wt::DecodeLimits limits;
@@ -281,6 +294,75 @@ double numberIn(const val& o, const char* key) {
   return v.as<double>();
 }
 
+// A lane's traced shapes (rdp/fourier) as flat typed arrays: per shape its
+// region, area, colour (3 bytes) and contour count; per contour its hole
+// flag and point count; the points as x, y pairs (pixel corners, exact).
+val shapesToJs(const std::vector<wt::RegionShape>& shapes) {
+  std::vector<int32_t> region, contours, points;
+  std::vector<double> area, xy;
+  std::vector<uint8_t> colour, hole;
+  for (const wt::RegionShape& sh : shapes) {
+    region.push_back(sh.region);
+    area.push_back(double(sh.area));
+    colour.insert(colour.end(), {sh.colour.r, sh.colour.g, sh.colour.b});
+    contours.push_back(int32_t(sh.contours.size()));
+    for (const wt::Contour& c : sh.contours) {
+      hole.push_back(c.hole ? 1 : 0);
+      points.push_back(int32_t(c.points.size()));
+      for (const wt::PointF& p : c.points) xy.insert(xy.end(), {p.x, p.y});
+    }
+  }
+  val o = val::object();
+  o.set("region", typedOut(region));
+  o.set("area", typedOut(area));
+  o.set("colour", typedOut(colour));
+  o.set("contours", typedOut(contours));
+  o.set("hole", typedOut(hole));
+  o.set("points", typedOut(points));
+  o.set("xy", typedOut(xy));
+  return o;
+}
+
+std::vector<wt::RegionShape> shapesFromJs(const val& o) {
+  if (o.typeOf().as<std::string>() != "object" || o.isNull())
+    throwJsError("lane result: 'shapes' must be an object");
+  const auto region = typedIn<int32_t>(o, "region", "Int32Array");
+  const auto area = typedIn<double>(o, "area", "Float64Array");
+  const auto colour = typedIn<uint8_t>(o, "colour", "Uint8Array");
+  const auto contours = typedIn<int32_t>(o, "contours", "Int32Array");
+  const auto hole = typedIn<uint8_t>(o, "hole", "Uint8Array");
+  const auto points = typedIn<int32_t>(o, "points", "Int32Array");
+  const auto xy = typedIn<double>(o, "xy", "Float64Array");
+  const size_t n = region.size();
+  if (area.size() != n || colour.size() != 3 * n || contours.size() != n)
+    throwJsError("lane result: the shapes' arrays differ in length");
+  std::vector<wt::RegionShape> out(n);
+  size_t c = 0, k = 0;
+  for (size_t i = 0; i < n; ++i) {
+    wt::RegionShape& sh = out[i];
+    sh.region = region[i];
+    sh.area = int64_t(area[i]);
+    sh.colour = wt::Rgb8{colour[3 * i], colour[3 * i + 1], colour[3 * i + 2]};
+    if (contours[i] < 0 || size_t(contours[i]) > hole.size() - c)
+      throwJsError("lane result: the shapes' contour counts do not fit");
+    sh.contours.resize(size_t(contours[i]));
+    for (wt::Contour& ct : sh.contours) {
+      if (points[c] < 0 || size_t(points[c]) > (xy.size() - k) / 2)
+        throwJsError("lane result: the shapes' point counts do not fit");
+      ct.hole = hole[c] != 0;
+      ct.points.resize(size_t(points[c]));
+      for (wt::PointF& p : ct.points) {
+        p.x = xy[k++];
+        p.y = xy[k++];
+      }
+      ++c;
+    }
+  }
+  if (c != hole.size() || c != points.size() || k != xy.size())
+    throwJsError("lane result: the shapes' arrays differ in length");
+  return out;
+}
+
 val laneToJs(const wt::GrownLane& g) {
   val o = val::object();
   o.set("lane", g.lane);
@@ -299,6 +381,8 @@ val laneToJs(const wt::GrownLane& g) {
   o.set("touched", double(R.touched));
   o.set("numHidden", R.numHidden);
   o.set("numCapped", R.numCapped);
+  o.set("traced", g.traced);
+  if (g.traced) o.set("shapes", shapesToJs(g.shapes));
   return o;
 }
 
@@ -327,6 +411,8 @@ wt::GrownLane laneFromJs(const val& o) {
   R.touched = int64_t(numberIn(o, "touched"));
   R.numHidden = int(numberIn(o, "numHidden"));
   R.numCapped = int(numberIn(o, "numCapped"));
+  g.traced = o["traced"].isTrue();
+  if (g.traced) g.shapes = shapesFromJs(o["shapes"]);
   return g;
 }
 
@@ -339,14 +425,15 @@ wt::GrowthProgress progressFromJs(const val& fn, const std::string& what) {
   return nullptr;
 }
 
-val abstractLaneFree(const val& photo, const val& values, const val& lane, const val& lanes,
-                     const val& onProgress) {
+val abstractLaneFree(const val& photo, const val& style, const val& values, const val& lane,
+                     const val& lanes, const val& onProgress) {
   return guarded([&] {
     wt::ParamSet params;
     paramsFromJs(values, params);
+    const wt::AbstractStyle st = styleFromJs(style, params);
     wt::ImageRGBA8 img = imageFromJs(photo, params, "photo");
     auto g = wt::growAbstractionLane(img, params, intArg(lane, "lane"), intArg(lanes, "lanes"),
-                                     progressFromJs(onProgress, "abstractLane"));
+                                     progressFromJs(onProgress, "abstractLane"), &st);
     throwIfError(g.status());
     return laneToJs(g.value());
   });
@@ -357,16 +444,10 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
                     const val& laneResults = val::undefined()) {
   wt::ParamSet params;
   paramsFromJs(values, params);
-  std::string styleName = params.getChoice("style");
-  if (!styleArg.isUndefined() && !styleArg.isNull()) {
-    if (!styleArg.isString()) throwJsError("style must be a string (modal|rdp|fourier|bw|palette)");
-    styleName = styleArg.as<std::string>();
-  }
-  auto style = wt::parseAbstractStyle(styleName);
-  throwIfError(style.status());
+  const wt::AbstractStyle style = styleFromJs(styleArg, params);
   wt::PaletteResult palette;
   double paletteMs = 0;
-  if (style.value() == wt::AbstractStyle::Palette) {
+  if (style == wt::AbstractStyle::Palette) {
     if (reference.isUndefined() || reference.isNull())
       throwJsError("the palette style needs a reference image");
     const double t0 = emscripten_get_now();
@@ -387,13 +468,11 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
     const int n = laneResults["length"].as<int>();
     for (int i = 0; i < n; ++i) lanes.push_back(laneFromJs(laneResults[i]));
   }
-  auto result = fromLanes
-                    ? wt::abstractImageFromLanes(photo, params, &style.value(), &palette, lanes)
-                    : wt::abstractImage(photo, params, &style.value(), &palette, progress);
+  auto result = fromLanes ? wt::abstractImageFromLanes(photo, params, &style, &palette, lanes)
+                          : wt::abstractImage(photo, params, &style, &palette, progress);
   throwIfError(result.status());
   const wt::Abstraction& a = result.value();
-  const bool shapes =
-      style.value() == wt::AbstractStyle::Rdp || style.value() == wt::AbstractStyle::Fourier;
+  const bool shapes = style == wt::AbstractStyle::Rdp || style == wt::AbstractStyle::Fourier;
 
   val o = imageToJs(a.image);
   o.set("png", copyOut(wt::encodePngRGBA(a.image)));
@@ -408,7 +487,7 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
   const double N = double(photo.size());
   wt::JsonWriter w;
   w.beginObject();
-  w.key("style").value(wt::abstractStyleName(style.value()));
+  w.key("style").value(wt::abstractStyleName(style));
   w.key("width").value(photo.width).key("height").value(photo.height);
   w.key("seeds").value(int(a.seeds.seeds.size()));
   w.key("regionsBeforeFlattening").value(R.numRegions());
@@ -419,12 +498,12 @@ val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val&
   w.key("cappedRegions").value(R.numCapped);
   w.key("averageOverlap").value(N > 0 ? double(R.visited) / N : 0.0);
   if (shapes) w.key("shapes").value(int(a.shapes.size()));
-  if (style.value() == wt::AbstractStyle::Palette) {
+  if (style == wt::AbstractStyle::Palette) {
     w.key("palette");
     wt::writePaletteJson(w, palette);
   }
   w.key("timings").beginObject();
-  if (style.value() == wt::AbstractStyle::Palette) w.key("palette").value(paletteMs);
+  if (style == wt::AbstractStyle::Palette) w.key("palette").value(paletteMs);
   wt::writeStageTimingFields(w, a.timings);
   w.endObject();
   w.endObject();

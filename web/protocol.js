@@ -29,9 +29,9 @@
 //                                                   reference = image bytes (ArrayBuffer)
 //                                                   for the palette style. The worker grows
 //                                                   the regions in lane workers (one per
-//                                                   core; not for rdp/fourier, nor when
-//                                                   values set growth-threads) or in one
-//                                                   blocking call; the page cancels it by
+//                                                   core; not when values set growth-
+//                                                   threads) or in one blocking call;
+//                                                   the page cancels it by
 //                                                   replacing the worker. The session is
 //                                                   unchanged. report.lanes: lanes used.
 //   setFeatures {values: ArrayBuffer (Int32), width, height}  high-level feature map

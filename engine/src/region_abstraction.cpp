@@ -86,6 +86,20 @@ GrowthParams growthParamsFrom(const ParamSet& params) {
 
 namespace {
 
+AbstractStyle styleFrom(const ParamSet& params, const AbstractStyle* styleOverride, Status* error) {
+  if (styleOverride) return *styleOverride;
+  auto s = parseAbstractStyle(params.getChoice("style"));
+  if (!s) {
+    *error = s.status();
+    return AbstractStyle::Modal;
+  }
+  return s.value();
+}
+
+bool isShapesStyle(AbstractStyle s) {
+  return s == AbstractStyle::Rdp || s == AbstractStyle::Fourier;
+}
+
 // abstractImage, with the growth either done here (lanes == nullptr) or
 // handed in as lanes grown elsewhere (abstractImageFromLanes).
 Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params,
@@ -93,19 +107,17 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
                                  const GrowthProgress& progress, std::vector<GrownLane>* grown) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("abstract: image has no pixels");
-  AbstractStyle style = styleOverride ? *styleOverride : AbstractStyle::Modal;
-  if (!styleOverride) {
-    auto s = parseAbstractStyle(params.getChoice("style"));
-    if (!s) return s.status();
-    style = s.value();
-  }
+  Status styleError = Status::ok();
+  const AbstractStyle style = styleFrom(params, styleOverride, &styleError);
+  WT_RETURN_IF_ERROR(styleError);
   if (style == AbstractStyle::Palette && (!palette || palette->colours.empty()))
     return invalidArgument("the palette style needs a reference image (--palette-from REF)");
-  const bool shapesStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
+  const bool shapesStyle = isShapesStyle(style);
   if (grown && shapesStyle)
-    return invalidArgument(
-        "the rdp and fourier styles trace every region while it grows, so "
-        "their lanes cannot be grown elsewhere");
+    for (const GrownLane& g : *grown)
+      if (!g.traced)
+        return invalidArgument(
+            "the rdp and fourier styles need lanes grown for one of them (with their contours)");
 
   Abstraction a;
   const auto tAll = Clock::now();
@@ -148,6 +160,12 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
                   std::make_move_iterator(tr->shapes.end()));
     tr.reset();
   }
+  if (grown && shapesStyle)
+    for (GrownLane& g : *grown) {
+      shapes.insert(shapes.end(), std::make_move_iterator(g.shapes.begin()),
+                    std::make_move_iterator(g.shapes.end()));
+      g.shapes = {};
+    }
   // Each lane's shapes are in id order; a stable sort by region restores the
   // one-lane order (a region's own shapes keep their order).
   std::stable_sort(shapes.begin(), shapes.end(),
@@ -228,13 +246,29 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
 }
 
 Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& params, int lane,
-                                      int lanes, const GrowthProgress& progress) {
+                                      int lanes, const GrowthProgress& progress,
+                                      const AbstractStyle* styleOverride) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("abstract: image has no pixels");
+  Status styleError = Status::ok();
+  const bool traced = isShapesStyle(styleFrom(params, styleOverride, &styleError));
+  WT_RETURN_IF_ERROR(styleError);
   LabImage lab = toLab(photo);
   auto seeds = placeSeeds(lab, seedParamsFrom(params));
   if (!seeds) return seeds.status();
-  return growLane(lab, seeds.value().seeds, growthParamsFrom(params), lane, lanes, progress);
+  // As abstractImage: the shape styles grow every region in full and trace it.
+  GrowthParams gp = growthParamsFrom(params);
+  std::unique_ptr<ShapeTracer> tracer;
+  if (traced) {
+    if (gp.mode == GrowthMode::Fast) gp.mode = GrowthMode::Full;
+    tracer = std::make_unique<ShapeTracer>(photo);
+  }
+  auto g = growLane(lab, seeds.value().seeds, gp, lane, lanes, progress, tracer.get());
+  if (!g) return g.status();
+  GrownLane out = g.take();
+  out.traced = traced;
+  if (tracer) out.shapes = std::move(tracer->shapes);
+  return out;
 }
 
 Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamSet& params,

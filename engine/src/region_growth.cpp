@@ -793,7 +793,7 @@ Status Ownership::merge(const std::vector<int32_t>& owner, const std::vector<int
 
 Result<GrownLane> growLane(const LabImage& lab, const std::vector<Seed>& seeds,
                            const GrowthParams& gp, int lane, int lanes,
-                           const GrowthProgress& progress) {
+                           const GrowthProgress& progress, RegionSink* extra) {
   WT_RETURN_IF_ERROR(checkGrowthInput(lab, seeds, gp));
   WT_RETURN_IF_ERROR(checkLanes(lanes));
   if (lane < 0 || lane >= lanes)
@@ -801,7 +801,7 @@ Result<GrownLane> growLane(const LabImage& lab, const std::vector<Seed>& seeds,
                            std::to_string(lanes - 1) + "]");
   const int total = int((seeds.size() + size_t(lanes) - 1 - size_t(lane)) / size_t(lanes));
   ProgressCounter counter(progress, total);
-  auto r = growLaneChecked(lab, seeds, gp, lane, lanes, nullptr, &counter);
+  auto r = growLaneChecked(lab, seeds, gp, lane, lanes, extra, &counter);
   if (r) counter.finish();
   return r;
 }

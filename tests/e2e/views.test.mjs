@@ -253,6 +253,9 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
       assert.match(svg, /<path /);
       assert.doesNotMatch(svg, /<script/i);
       assert.match(dl.suggestedFilename(), new RegExp(`small-abstract-${style}\\.svg`));
+      // Grown in lanes that traced their own contours: the one-lane SVG exactly.
+      if (lanes > 1) assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+      assert.equal(svg, M.abstract(readFileSync(path.join(fixtures, 'small.png')), style, {}).svg, `${style}: the one-lane SVG`);
     }
   }
   // A slider change re-runs; an out-of-range typed value is refused and the control goes back.

@@ -232,9 +232,10 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
     const before = out.length;
     const r = await ask('abstract', { style, values: {} });
     assert.equal(r.type, 'abstracted', r.message);
-    assert.equal(r.report.lanes, style === 'rdp' ? 1 : 3, `${style}: lanes`);
+    assert.equal(r.report.lanes, 3, `${style}: lanes`);
     const one = plain.session.abstract(style, {}, null);
     assert.deepEqual(new Uint8Array(r.pixels), one.pixels, `${style}: the lanes give the one-lane picture`);
+    assert.equal(r.svg, one.svg, `${style}: and the same SVG`);
     assert.equal(r.report.regionsAfterFlattening, one.report.regionsAfterFlattening);
     const prog = out.slice(before).filter((m) => m.type === 'abstractProgress' && m.request === r.id);
     assert.ok(prog.length >= 1 && prog.at(-1).done === prog.at(-1).total, JSON.stringify(prog.at(-1)));
@@ -266,10 +267,20 @@ test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstrac
   const s = new M.Session();
   s.loadImage(small);
   const L = 2;
-  const lanes = [1, 0].map((l) => M.abstractLane(small, {}, l, L));
+  const lanes = [1, 0].map((l) => M.abstractLane(small, 'modal', {}, l, L));
   assert.ok(lanes[0].owner instanceof Int32Array && lanes[0].owner.length === 64 * 43);
+  assert.equal(lanes[0].traced, false);
   const a = s.abstractFromLanes('modal', {}, null, lanes);
   assert.deepEqual(a.pixels, M.abstract(small, 'modal', {}).pixels);
+  // Outline styles: the lanes carry their traced shapes; same picture and SVG.
+  const traced = [0, 1].map((l) => M.abstractLane(small, 'fourier', { 'fourier-coefficients': 5 }, l, L));
+  assert.ok(traced[0].traced && traced[0].shapes.xy instanceof Float64Array && traced[0].shapes.region.length > 0);
+  const f = s.abstractFromLanes('fourier', { 'fourier-coefficients': 5 }, null, traced);
+  const f1 = M.abstract(small, 'fourier', { 'fourier-coefficients': 5 });
+  assert.deepEqual(f.pixels, f1.pixels);
+  assert.equal(f.svg, f1.svg);
+  const cut = { ...traced[1], shapes: { ...traced[1].shapes, xy: traced[1].shapes.xy.slice(1) } };
+  assert.throws(() => s.abstractFromLanes('fourier', {}, null, [traced[0], cut]), /shapes' (point counts do not fit|arrays differ)/);
   const bad = (ls, re) => assert.throws(() => s.abstractFromLanes('modal', {}, null, ls),
     (e) => e instanceof Error && re.test(e.message), re.source);
   bad([lanes[0]], /lanes 0\.\.0 of 1/);
@@ -278,7 +289,7 @@ test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstrac
   bad([lanes[0], { ...lanes[1], owner: lanes[1].owner.slice(1) }], /differ in length/);
   bad('nope', /must be an array/);
   assert.throws(() => s.abstractFromLanes('rdp', {}, null, lanes), /rdp and fourier/);
-  assert.throws(() => M.abstractLane(small, {}, 2, 2), /lane 2 is not in \[0, 1\]/);
-  assert.throws(() => M.abstractLane(small, { hops: 0 }, 0, 2), /hops/);
+  assert.throws(() => M.abstractLane(small, 'modal', {}, 2, 2), /lane 2 is not in \[0, 1\]/);
+  assert.throws(() => M.abstractLane(small, 'modal', { hops: 0 }, 0, 2), /hops/);
   s.delete();
 });

@@ -392,7 +392,8 @@ TEST_CASE("lanes grown elsewhere: abstractImageFromLanes equals abstractImage",
   const ImageRGBA8 photo =
       wt::test::resized(img.value(), img.value().width / 4, img.value().height / 4);
   ParamSet params;
-  for (AbstractStyle st : {AbstractStyle::Modal, AbstractStyle::BlackWhite}) {
+  for (AbstractStyle st : {AbstractStyle::Modal, AbstractStyle::BlackWhite, AbstractStyle::Rdp,
+                           AbstractStyle::Fourier}) {
     INFO(abstractStyleName(st));
     auto whole = abstractImage(photo, params, &st);
     REQUIRE(whole.isOk());
@@ -400,7 +401,7 @@ TEST_CASE("lanes grown elsewhere: abstractImageFromLanes equals abstractImage",
       INFO("lanes " << L);
       std::vector<GrownLane> lanes;
       for (int l = L - 1; l >= 0; --l) {  // any order
-        auto g = growAbstractionLane(photo, params, l, L);
+        auto g = growAbstractionLane(photo, params, l, L, nullptr, &st);
         REQUIRE(g.isOk());
         lanes.push_back(g.take());
       }
@@ -409,6 +410,21 @@ TEST_CASE("lanes grown elsewhere: abstractImageFromLanes equals abstractImage",
       CHECK(a.value().image.pixels == whole.value().image.pixels);
       CHECK(a.value().flat.labels.labels == whole.value().flat.labels.labels);
       CHECK(a.value().regions.numRegions() == whole.value().regions.numRegions());
+      REQUIRE(a.value().shapes.size() == whole.value().shapes.size());
+      for (size_t i = 0; i < a.value().shapes.size(); ++i) {
+        const RegionShape &x = a.value().shapes[i], &y = whole.value().shapes[i];
+        CHECK(x.region == y.region);
+        CHECK(x.area == y.area);
+        REQUIRE(x.contours.size() == y.contours.size());
+        for (size_t c = 0; c < x.contours.size(); ++c) {
+          CHECK(x.contours[c].hole == y.contours[c].hole);
+          REQUIRE(x.contours[c].points.size() == y.contours[c].points.size());
+          for (size_t k = 0; k < x.contours[c].points.size(); ++k) {
+            CHECK(x.contours[c].points[k].x == y.contours[c].points[k].x);
+            CHECK(x.contours[c].points[k].y == y.contours[c].points[k].y);
+          }
+        }
+      }
     }
   }
 }
@@ -460,7 +476,7 @@ TEST_CASE("lanes grown elsewhere: lane sets that do not fit are refused",
       }
     refused(v, modal, "not one of its regions");
   }
-  refused(lanesOf(photo, 2), rdp, "rdp and fourier");
+  refused(lanesOf(photo, 2), rdp, "rdp and fourier styles need lanes grown");
   {
     std::vector<GrownLane> none;
     refused(none, modal, "growth-threads");

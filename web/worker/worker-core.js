@@ -9,10 +9,10 @@
 //                        result>}, the region-growth lanes of an abstraction grown
 //                        in parallel (worker.js: one lane worker per core, running
 //                        createLaneCore below); request = {pixels: ArrayBuffer,
-//                        width, height, values, lane, lanes}
+//                        width, height, style, values, lane, lanes}
 //
 // createLaneCore(Module, post) -> {handle(msg)}: a lane worker's logic. Request
-// {id, pixels, width, height, values, lane, lanes}; replies {id, type:
+// {id, pixels, width, height, style, values, lane, lanes}; replies {id, type:
 // 'progress', done, total}, then {id, type: 'lane', result} or {id, type:
 // 'error', message}.
 //
@@ -183,7 +183,7 @@
           send('abstracted', msg.id, { width: r.width, height: r.height, pixels: r.pixels.buffer,
             png: r.png.buffer, svg: r.svg, report: r.report }, [r.pixels.buffer, r.png.buffer]);
         };
-        const lanes = laneCount(msg.style, values);
+        const lanes = laneCount(values);
         if (lanes <= 1) {
           reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
           return;
@@ -200,7 +200,7 @@
         const photo = session.render('original');
         const done = new Array(lanes).fill(0), total = new Array(lanes).fill(0);
         Promise.all(Array.from({ length: lanes }, (_, lane) => env.lanes.run(
-          { pixels: photo.buffer.slice(0), width: session.width(), height: session.height(), values, lane, lanes },
+          { pixels: photo.buffer.slice(0), width: session.width(), height: session.height(), style: msg.style, values, lane, lanes },
           (d, t) => {
             done[lane] = d;
             total[lane] = t;
@@ -270,13 +270,12 @@
         if (!exact) start();
       },
     };
-    // Lanes for an abstraction: one per lane worker, none for the outline
-    // styles (they trace regions while they grow) or when growth-threads is
-    // given, and fewer for big photos (each lane holds its own copy: about
+    // Lanes for an abstraction: one per lane worker, none when growth-threads
+    // is given, and fewer for big photos (each lane holds its own copy: about
     // 60 bytes per pixel, at most 8 M pixel-lanes in all).
-    function laneCount(style, values) {
+    function laneCount(values) {
       if (!env || !env.lanes || env.lanes.count <= 1) return 1;
-      if (style === 'rdp' || style === 'fourier' || values['growth-threads'] !== undefined) return 1;
+      if (values['growth-threads'] !== undefined) return 1;
       const pixels = session.width() * session.height();
       return Math.max(1, Math.min(env.lanes.count, Math.floor(8e6 / Math.max(1, pixels))));
     }
@@ -318,9 +317,10 @@
       handle(msg) {
         try {
           const result = Module.abstractLane({ pixels: new Uint8Array(msg.pixels), width: msg.width, height: msg.height },
-            msg.values || {}, msg.lane, msg.lanes, (done, total) => post({ id: msg.id, type: 'progress', done, total }));
-          post({ id: msg.id, type: 'lane', result },
-            [result.owner.buffer, result.ownerSize.buffer, result.sizes.buffer]);
+            msg.style, msg.values || {}, msg.lane, msg.lanes, (done, total) => post({ id: msg.id, type: 'progress', done, total }));
+          const transfer = [result.owner.buffer, result.ownerSize.buffer, result.sizes.buffer];
+          if (result.shapes) for (const k of ['region', 'area', 'colour', 'contours', 'hole', 'points', 'xy']) transfer.push(result.shapes[k].buffer);
+          post({ id: msg.id, type: 'lane', result }, transfer);
         } catch (e) {
           post({ id: msg.id, type: 'error', message: e instanceof Error ? e.message : String(e) });
         }

@@ -311,16 +311,20 @@ Result<OverlappingRegions> growOwnedRegions(const LabImage& lab, const std::vect
 // grown from the same seeds, checks they fit (region counts, ids of the
 // lane's own regions, map sizes: InvalidArgument otherwise) and gives the
 // regions summary in id order while `ownership` takes their maps. progress
-// counts the lane's own regions.
+// counts the lane's own regions; `extra` (optional) sees them with global
+// ids (e.g. a ShapeTracer, whose shapes the caller keeps in `shapes`).
+struct RegionShape;
 struct GrownLane {
   int lane = 0, lanes = 1;
-  OverlappingRegions regions;      // the lane's regions, in lane order
-  std::vector<int32_t> owner;      // per pixel: a global region id, or -1
-  std::vector<int64_t> ownerSize;  // per owned pixel: its owner's size (capped: budget + 1)
+  OverlappingRegions regions;       // the lane's regions, in lane order
+  std::vector<int32_t> owner;       // per pixel: a global region id, or -1
+  std::vector<int64_t> ownerSize;   // per owned pixel: its owner's size (capped: budget + 1)
+  bool traced = false;              // grown for rdp/fourier: shapes holds the lane's contours
+  std::vector<RegionShape> shapes;  // in region id order
 };
 Result<GrownLane> growLane(const LabImage& lab, const std::vector<Seed>& seeds,
                            const GrowthParams& params, int lane, int lanes,
-                           const GrowthProgress& progress = nullptr);
+                           const GrowthProgress& progress = nullptr, RegionSink* extra = nullptr);
 Result<OverlappingRegions> mergeLanes(const std::vector<Seed>& seeds, int width, int height,
                                       std::vector<GrownLane>& lanes, Ownership& ownership);
 
@@ -506,13 +510,16 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
 // abstractImage in two steps, for hosts that grow the lanes in separate
 // workers (the web page): growAbstractionLane places the seeds and grows lane
 // `lane` of `lanes` with the parameters' growth settings (growth-threads is
-// not read: `lanes` says how the regions are dealt); abstractImageFromLanes
-// takes all lanes (grown from the same photo and parameters), merges them
-// (mergeLanes) and renders as abstractImage does, with the same result. The
-// rdp and fourier styles trace regions while they grow: InvalidArgument.
-// The timings' growth field is the merge only.
+// not read: `lanes` says how the regions are dealt), for `style` (default:
+// the parameters'; rdp and fourier grow every region in full and trace its
+// contours as it completes); abstractImageFromLanes takes all lanes (grown
+// from the same photo and parameters), merges them (mergeLanes) and renders
+// as abstractImage does, with the same result. The rdp and fourier styles
+// need lanes grown for one of them (InvalidArgument otherwise). The timings'
+// growth field is the merge only.
 Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& params, int lane,
-                                      int lanes, const GrowthProgress& progress = nullptr);
+                                      int lanes, const GrowthProgress& progress = nullptr,
+                                      const AbstractStyle* style = nullptr);
 Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamSet& params,
                                            const AbstractStyle* style, const PaletteResult* palette,
                                            std::vector<GrownLane>& lanes);
