@@ -90,12 +90,14 @@ async function abstractionInWorker(file) {
     await ready;
     await call('load', { bytes });
     const out = {};
-    for (const [name, values] of [['oneLane', { 'growth-threads': 1 }], ['lanes', {}]]) {
-      const t0 = performance.now();
-      const r = await call('abstract', { style: 'modal', values });
-      if (r.type !== 'abstracted') throw new Error(r.message);
-      out[name] = { ms: performance.now() - t0, lanes: r.report.lanes, visited: r.report.pixelsVisited,
-        png: Array.from(new Uint8Array(r.png)).reduce((h, v) => (h * 31 + v) >>> 0, 7) };
+    for (const style of ['modal', 'rdp']) {
+      for (const [name, values] of [['oneLane', { 'growth-threads': 1 }], ['lanes', {}]]) {
+        const t0 = performance.now();
+        const r = await call('abstract', { style, values });
+        if (r.type !== 'abstracted') throw new Error(r.message);
+        out[`${style} ${name}`] = { ms: performance.now() - t0, lanes: r.report.lanes, visited: r.report.pixelsVisited,
+          png: Array.from(new Uint8Array(r.png)).reduce((h, v) => (h * 31 + v) >>> 0, 7) };
+      }
     }
     w.terminate();
     return out;
@@ -116,7 +118,8 @@ for (let i = 0; i < reps; ++i) {
   results.longest.push(s.longest);
 }
 const abstraction = await abstractionInWorker(path.join(dataDir, 'bsds_108005.jpg'));
-if (abstraction.oneLane.png !== abstraction.lanes.png) throw new Error('lanes changed the abstraction');
+for (const style of ['modal', 'rdp'])
+  if (abstraction[`${style} oneLane`].png !== abstraction[`${style} lanes`].png) throw new Error(`lanes changed the ${style} abstraction`);
 await context.close();
 server.close();
 
@@ -133,9 +136,11 @@ const summary = {
   'longest main-thread task while optimising (goal < 50 ms)': Math.max(...results.longest),
   'wasm + engine JS gzipped, KB (goal < 400)': (size.wasm + size.engineJs) / 1024,
   'page JS gzipped, KB': size.pageJs / 1024,
-  'abstraction, tiger 481x321, exact, 1 lane in the worker, ms': abstraction.oneLane.ms,
-  [`abstraction, same, ${abstraction.lanes.lanes} lane workers, ms`]: abstraction.lanes.ms,
-  'abstraction speed-up from the lane workers (same PNG)': abstraction.oneLane.ms / abstraction.lanes.ms,
+  ...Object.fromEntries(['modal', 'rdp'].flatMap((st) => [
+    [`abstraction ${st}, tiger 481x321, exact, 1 lane in the worker, ms`, abstraction[`${st} oneLane`].ms],
+    [`abstraction ${st}, same, ${abstraction[`${st} lanes`].lanes} lane workers, ms`, abstraction[`${st} lanes`].ms],
+    [`abstraction ${st}: speed-up from the lane workers (same PNG)`, abstraction[`${st} oneLane`].ms / abstraction[`${st} lanes`].ms],
+  ])),
 };
 console.log('\nwholetone studio in Chromium (medians of', reps, 'runs)');
 for (const [k, v] of Object.entries(summary)) console.log(`  ${k.padEnd(72)} ${v.toFixed(1)}`);

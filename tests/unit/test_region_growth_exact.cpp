@@ -136,21 +136,27 @@ std::vector<Seed> seedsOf(const LabImage& lab) {
   return s.value().seeds;
 }
 
+// The photo's seeds plus extra ones on a lattice (rows y0, y0 + dy, ...,
+// columns x0, x0 + dx, ...) so every image has many overlapping regions.
+std::vector<Seed> seedsWithLattice(const LabImage& lab, int y0, int dy, int x0, int dx) {
+  std::vector<Seed> seeds = seedsOf(lab);
+  for (int y = y0; y < lab.height; y += dy)
+    for (int x = x0; x < lab.width; x += dx) {
+      Seed s;
+      s.x = x;
+      s.y = y;
+      seeds.push_back(s);
+    }
+  return seeds;
+}
+
 }  // namespace
 
 TEST_CASE("exact growth: fast and reference agree on synthetic images", "[regiongrowth][exact]") {
   for (int kind = 0; kind < 4; ++kind) {
     INFO("synthetic kind " << kind);
     LabImage lab = toLab(synthetic(61, 47, kind));
-    std::vector<Seed> seeds = seedsOf(lab);
-    // Extra seeds on a lattice so every image has many overlapping regions.
-    for (int y = 3; y < 47; y += 11)
-      for (int x = 2; x < 61; x += 13) {
-        Seed s;
-        s.x = x;
-        s.y = y;
-        seeds.push_back(s);
-      }
+    std::vector<Seed> seeds = seedsWithLattice(lab, 3, 11, 2, 13);
     for (int hops : {1, 2, 10, 17}) {
       for (double k : {3.0, 100.0}) {
         INFO("hops " << hops << " k " << k);
@@ -263,14 +269,7 @@ TEST_CASE("lanes: every lane count gives the one-lane ownership", "[regiongrowth
   for (int kind = 0; kind < 4; ++kind) {
     INFO("synthetic kind " << kind);
     LabImage lab = toLab(synthetic(61, 47, kind));
-    std::vector<Seed> seeds = seedsOf(lab);
-    for (int y = 3; y < 47; y += 11)
-      for (int x = 2; x < 61; x += 13) {
-        Seed s;
-        s.x = x;
-        s.y = y;
-        seeds.push_back(s);
-      }
+    std::vector<Seed> seeds = seedsWithLattice(lab, 3, 11, 2, 13);
     for (int64_t budget : {int64_t(0), int64_t(150)}) {
       for (GrowthMode mode : {GrowthMode::Fast, GrowthMode::Full}) {
         GrowthParams gp;
@@ -349,14 +348,7 @@ TEST_CASE("lanes: a lane count out of range is refused", "[regiongrowth][lanes][
 TEST_CASE("lanes: progress counts regions, on the calling thread, ending at the total",
           "[regiongrowth][lanes]") {
   LabImage lab = toLab(synthetic(61, 47, 3));
-  std::vector<Seed> seeds = seedsOf(lab);
-  for (int y = 1; y < 47; y += 2)
-    for (int x = 1; x < 61; x += 3) {
-      Seed s;
-      s.x = x;
-      s.y = y;
-      seeds.push_back(s);
-    }
+  std::vector<Seed> seeds = seedsWithLattice(lab, 1, 2, 1, 3);
   REQUIRE(seeds.size() > 300);
   const int total = int(seeds.size());
   for (int lanes : {1, 3}) {
