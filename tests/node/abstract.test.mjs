@@ -261,6 +261,18 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
   r = out.find((m) => m.id === n);
   assert.equal(r.type, 'error');
   assert.match(r.message, /photo changed/);
+  // Lane workers that cannot run: the worker grows it in one lane itself, and
+  // keeps to one lane afterwards.
+  let tries = 0;
+  lanes.run = () => { ++tries; return Promise.reject(Object.assign(new Error('no workers here'), { laneWorkerFailed: true })); };
+  r = await ask('abstract', { style: 'modal', values: {} });
+  assert.equal(r.type, 'abstracted', r.message);
+  assert.equal(r.report.lanes, 1);
+  const triesThen = tries;
+  assert.ok(triesThen >= 1);
+  r = await ask('abstract', { style: 'bw', values: {} });
+  assert.equal(r.report.lanes, 1);
+  assert.equal(tries, triesThen, 'no lane workers asked again');
 });
 
 test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstract; bad lane sets refused', () => {

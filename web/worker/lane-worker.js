@@ -12,7 +12,10 @@ createWholetone({ locateFile: (p) => base + 'engine/' + p }).then((Module) => {
   core = createLaneCore(Module, (msg, transfer) => self.postMessage(msg, transfer || []));
   while (queue.length) core.handle(queue.shift());
 }, (err) => {
-  for (const m of queue) self.postMessage({ id: m.id, type: 'error', message: 'the engine failed to load: ' + (err && err.message ? err.message : String(err)) });
+  // fatal: the lane worker is of no use; worker.js drops it and its worker
+  // grows the abstraction itself.
+  const message = 'the engine failed to load in a lane worker: ' + (err && err.message ? err.message : String(err));
+  for (const m of queue) self.postMessage({ id: m.id, type: 'error', message, fatal: true });
   queue.length = 0;
-  self.onmessage = (e) => self.postMessage({ id: e.data.id, type: 'error', message: 'the engine failed to load' });
+  self.onmessage = (e) => self.postMessage({ id: e.data.id, type: 'error', message, fatal: true });
 });

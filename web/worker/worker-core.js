@@ -14,7 +14,9 @@
 // createLaneCore(Module, post) -> {handle(msg)}: a lane worker's logic. Request
 // {id, pixels, width, height, style, values, lane, lanes}; replies {id, type:
 // 'progress', done, total}, then {id, type: 'lane', result} or {id, type:
-// 'error', message}.
+// 'error', message, fatal} (fatal: the engine trapped). A rejection from
+// env.lanes.run with `laneWorkerFailed` set (a lane worker that cannot start
+// or crashed) makes the worker grow that abstraction itself, in one lane.
 //
 // The optimiser runs in slices of about env.sliceMs (10 ms): each slice is
 // session.step(budget) with a budget in region visits, adapted from the
@@ -36,6 +38,7 @@
     let frameCost = 0;         // ms the last result frame took to render and send
     let view = 'result';
     let photoGen = 0;          // counts photos, so a lane result never meets another photo
+    let lanesBroken = false;   // a lane worker could not run: one lane from then on
 
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
@@ -210,7 +213,19 @@
           if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
           reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
         }).catch((e) => {
-          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal: false });
+          try {
+            // Lane workers that cannot start or that crashed: the same result in
+            // this worker, and one lane from now on.
+            if (e && e.laneWorkerFailed && gen === photoGen) {
+              lanesBroken = true;
+              reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
+              return;
+            }
+          } catch (e2) {
+            e = e2;
+          }
+          const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
         });
       },
       export(msg) {
@@ -274,7 +289,7 @@
     // is given, and fewer for big photos (each lane holds its own copy: about
     // 60 bytes per pixel, at most 8 M pixel-lanes in all).
     function laneCount(values) {
-      if (!env || !env.lanes || env.lanes.count <= 1) return 1;
+      if (!env || !env.lanes || env.lanes.count <= 1 || lanesBroken) return 1;
       if (values['growth-threads'] !== undefined) return 1;
       const pixels = session.width() * session.height();
       return Math.max(1, Math.min(env.lanes.count, Math.floor(8e6 / Math.max(1, pixels))));
@@ -322,7 +337,9 @@
           if (result.shapes) for (const k of ['region', 'area', 'colour', 'contours', 'hole', 'points', 'xy']) transfer.push(result.shapes[k].buffer);
           post({ id: msg.id, type: 'lane', result }, transfer);
         } catch (e) {
-          post({ id: msg.id, type: 'error', message: e instanceof Error ? e.message : String(e) });
+          // A trap leaves this lane worker's engine unusable: `fatal` asks for a new one.
+          const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+          post({ id: msg.id, type: 'error', message: e instanceof Error ? e.message : String(e), fatal });
         }
       },
     };
