@@ -179,17 +179,17 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
   a.timings.flatten = msSince(t);
 
   const size_t N = photo.size();
-  // Growth: 2-byte stamp + 16-byte colour per (padded) pixel, plus the
+  // Growth: a 16-byte colour + stamp record per (padded) pixel, plus the
   // frontier slot pool (small), per lane; ownership 16 bytes (one map per
   // lane plus the merged one when there are lanes), contour tracing 12 per
   // lane, flattening 4 + 4.
   const int64_t Np = int64_t(photo.width + 2) * int64_t(photo.height + 2);
   const int64_t used = std::max<int64_t>(
       1, std::min<int64_t>(lanes, int64_t(std::max<size_t>(a.seeds.seeds.size(), 1))));
-  a.scratchBytes = used * (gp.mode == GrowthMode::Reference ? int64_t(N) * (32 + 4 * (gp.hops - 1))
-                                                            : Np * (2 + 16)) +
-                   (used > 1 ? used + 1 : 1) * int64_t(N) * 16 + int64_t(N) * 8 +
-                   (shapesStyle ? used * int64_t(N) * 12 : 0);
+  a.scratchBytes =
+      used * (gp.mode == GrowthMode::Reference ? int64_t(N) * (32 + 4 * (gp.hops - 1)) : Np * 16) +
+      (used > 1 ? used + 1 : 1) * int64_t(N) * 16 + int64_t(N) * 8 +
+      (shapesStyle ? used * int64_t(N) * 12 : 0);
 
   // 3.3 Rendering / section 4 styles.
   switch (style) {

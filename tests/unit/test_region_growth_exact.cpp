@@ -171,9 +171,9 @@ TEST_CASE("exact growth: fast and reference agree on synthetic images", "[region
   }
 }
 
-TEST_CASE("exact growth: 16-bit stamps wrap without changing a region", "[regiongrowth][exact]") {
-  // More regions than a 16-bit stamp can number: the fast kernel clears its
-  // stamps once on the way; every region must still match the reference.
+TEST_CASE("exact growth: more regions than 16 bits can number", "[regiongrowth][exact]") {
+  // 66,000 regions on a tiny image (stamps past 0xFFFF, which the frame used
+  // when stamps had 16 bits): every region must still match the reference.
   LabImage lab = toLab(synthetic(9, 7, 3));
   std::vector<Seed> seeds;
   for (int i = 0; i < 66000; ++i) {

@@ -49,8 +49,8 @@
 // region must be grown past that size to know it owns nothing). The opt-in
 // growth budget (an approximation) bounds V by seeds * budget.
 // Contours are O(perimeter) per region, the raster fill O(crossings).
-// Memory: growth keeps a 2-byte stamp and a 16-byte colour per pixel of a
-// grid padded by one pixel (stamps instead of clearing), a pool of frontier
+// Memory: growth keeps a 16-byte colour + stamp record per pixel of a grid
+// padded by one pixel (stamps instead of clearing), a pool of frontier
 // slots (h-1 ancestor costs each) as large as the largest frontier, the heap
 // and one member list as long as the largest region; ownership 16 bytes per
 // pixel. Regions are handed to RegionSinks (ownership, contour tracing) as
