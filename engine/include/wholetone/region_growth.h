@@ -253,7 +253,6 @@ class Ownership : public RegionSink {
   // counts as count + 1), or W*H + 1 while some pixel has no owner. Never
   // increases. Kept by a histogram of owner sizes: O(1) amortised.
   int64_t largestOwnerSize() const { return largest_; }
-  const std::vector<int64_t>& ownerSizes() const { return ownerSize_; }
   // Takes every pixel that another map (owner ids, owner sizes; built from a
   // disjoint set of regions) owns with a smaller (size, id): the minimum of
   // the two, as if one map had seen both sets (see growOwnedRegions).
