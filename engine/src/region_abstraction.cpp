@@ -140,10 +140,11 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
   // back into region id order below.
   std::vector<std::unique_ptr<ShapeTracer>> tracers;
   const int lanes = params.getInt("growth-threads");
-  if (shapesStyle)
-    for (int l = 0; l < lanes; ++l) tracers.push_back(std::make_unique<ShapeTracer>(photo));
   LaneSinkFactory laneSink = nullptr;
-  if (shapesStyle) laneSink = [&](int l) -> RegionSink* { return tracers[size_t(l)].get(); };
+  if (shapesStyle && !grown) {  // lanes grown elsewhere bring their shapes
+    for (int l = 0; l < lanes; ++l) tracers.push_back(std::make_unique<ShapeTracer>(photo));
+    laneSink = [&](int l) -> RegionSink* { return tracers[size_t(l)].get(); };
+  }
   // The shape styles draw every original region, so they need every region
   // in full; the others only need the ownership map, and regions that
   // provably own no pixel may stop early (exact, see growRegions).
