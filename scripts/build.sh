@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${WT_JOBS:-2}"
-# emcc's optimiser needs acorn from Debian's node modules (TOOLCHAIN.md).
+# emcc's optimiser needs acorn from Debian's node modules (docs/toolchain.md).
 export NODE_PATH=/usr/share/nodejs
 for target in "$@"; do
   case "$target" in

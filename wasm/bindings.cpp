@@ -1,5 +1,5 @@
 // bindings.cpp - the only file that includes Emscripten headers: a thin
-// embind layer over the engine. Conventions (see ../shared/TOOLCHAIN.md):
+// embind layer over the engine. Conventions (see docs/toolchain.md):
 //  - bytes in: `const val&` + convertJSArrayToNumberVector (one bulk copy);
 //  - bytes out: a typed_memory_view copied with .slice() before returning,
 //    so JS never holds a view into wasm memory across calls;
@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "wholetone/color.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/params.h"
-#include "wholetone/region_growth.h"
-#include "wholetone/session.h"
-#include "wholetone/version.h"
+#include "wholetone/abstract/abstraction.h"
+#include "wholetone/core/color.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/core/params.h"
+#include "wholetone/core/version.h"
+#include "wholetone/threshold/session.h"
 
 using emscripten::val;
 
@@ -196,7 +196,7 @@ int intArg(const val& v, const char* what) {
   return int(d);
 }
 
-// ---- region-growth abstraction (GI 2020; region_growth.h) ----------------
+// ---- region-growth abstraction (GI 2020; abstract/abstraction.h) ----------------
 // abstract(photo, style, values, reference, onProgress) -> {width, height, pixels, png,
 // svg, report}: abstractImage over a ParamSet of registry defaults plus
 // `values` ({name: number | string | boolean}, validated all or nothing).
@@ -270,7 +270,7 @@ wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std
   return out;
 }
 
-// ---- lanes grown in separate workers (region_growth.h growAbstractionLane) --
+// ---- lanes grown in separate workers (abstract/abstraction.h growAbstractionLane) --
 // A lane result in JS: {lane, lanes, owner: Int32Array (per pixel, region id
 // or -1), ownerSize: Int32Array (per pixel, 0 where unowned), sizes: Int32Array,
 // baseline: Float32Array, capped, hidden: Uint8Array (the lane's regions in

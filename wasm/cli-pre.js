@@ -1,6 +1,6 @@
 // Pre-js for the node build of the CLI.
 // 1. Node 20's global fetch makes the runtime try to fetch the .wasm path
-//    and fail (TOOLCHAIN.md), so hand it the bytes directly.
+//    and fail (docs/toolchain.md), so hand it the bytes directly.
 // 2. Wasm has no on-stack replacement: a stage that runs one long loop in
 //    one call would stay in V8's baseline (Liftoff) code for the whole run.
 //    A CLI process runs each stage once, so compile every function with the

@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
-#include "wholetone/image.h"
+#include "wholetone/core/image_io.h"
 
 namespace wt::cli {
 
@@ -45,8 +45,8 @@ Status parseArgs(const Command& cmd, const std::vector<std::string>& argv, Args&
     const ParamSpec* spec = findParam(name);
     bool isParam = spec && inGroups(*spec, cmd.paramGroups);
     if (opt == cmd.options.end() && !isParam)
-      return invalidArgument("unknown option '" + a + "' for '" + cmd.name +
-                             "' (see wholetone " + cmd.name + " --help)");
+      return invalidArgument("unknown option '" + a + "' for '" + cmd.name + "' (see wholetone " +
+                             cmd.name + " --help)");
     bool needsValue = isParam || opt->takesValue;
     if (needsValue && !inlineValue) {
       if (i + 1 >= argv.size()) return invalidArgument("option '" + a + "' needs a value");
@@ -84,8 +84,8 @@ std::string commandHelp(const Command& cmd) {
         std::snprintf(buf, sizeof buf, "  --%-24s %s: %s (default %s)\n", s.name, s.label,
                       all.c_str(), enumChoices(s)[size_t(s.def)].c_str());
       } else {
-        std::snprintf(buf, sizeof buf, "  --%-24s %s. %s [%g..%g, default %g]\n", s.name,
-                      s.label, s.help, s.min, s.max, s.def);
+        std::snprintf(buf, sizeof buf, "  --%-24s %s. %s [%g..%g, default %g]\n", s.name, s.label,
+                      s.help, s.min, s.max, s.def);
       }
       section += buf;
     }

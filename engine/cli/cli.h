@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "wholetone/params.h"
-#include "wholetone/status.h"
+#include "wholetone/core/params.h"
+#include "wholetone/core/status.h"
 
 namespace wt::cli {
 
 // A command-specific option (not a registry parameter), e.g. "-o FILE".
 struct OptionSpec {
-  std::string name;   // "o", "report", "json" (written -o / --report / --json)
+  std::string name;  // "o", "report", "json" (written -o / --report / --json)
   bool takesValue;
   std::string help;
 };

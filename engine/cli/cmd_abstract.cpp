@@ -1,6 +1,6 @@
 // cmd_abstract.cpp - `wholetone abstract IMAGE -o out.png [--style S]
 // [--palette-from REF --k N] [--svg out.svg] [--regions-overlay o.png] [--json]`:
-// the GI 2020 overlapping-region-growth abstraction (region_growth.h).
+// the GI 2020 overlapping-region-growth abstraction (abstract/abstraction.h).
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -8,9 +8,9 @@
 #include <cstdio>
 
 #include "cli.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/region_growth.h"
+#include "wholetone/abstract/abstraction.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
 
 namespace wt::cli {
 namespace {

@@ -7,11 +7,11 @@
 #include <cstdlib>
 
 #include "cli.h"
-#include "wholetone/blur.h"
-#include "wholetone/color.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/resize.h"
+#include "wholetone/core/color.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/imgproc/blur.h"
+#include "wholetone/imgproc/resize.h"
 
 namespace wt::cli {
 namespace {
@@ -29,7 +29,8 @@ Result<ImageRGBA8> loadInput(const Args& a) {
 }
 
 Status runResize(const Args& a) {
-  if (a.positional.size() != 2) return invalidArgument("usage: wholetone resize IMAGE WxH -o out.png");
+  if (a.positional.size() != 2)
+    return invalidArgument("usage: wholetone resize IMAGE WxH -o out.png");
   if (!a.has("o")) return invalidArgument("resize needs -o out.png");
   int w = 0, h = 0;
   char extra = 0;
@@ -80,12 +81,14 @@ Status runBlur(const Args& a) {
   return Status::ok();
 }
 
-CommandRegistration resizeCmd({"resize", "resize IMAGE WxH -o out.png",
+CommandRegistration resizeCmd({"resize",
+                               "resize IMAGE WxH -o out.png",
                                "Resample a photo (area averaging), e.g. to fit the pixel limit.",
                                {{"o", true, "output PNG"}},
                                {"limits"},
                                runResize});
-CommandRegistration blurCmd({"blur", "blur IMAGE [--sigma S] [-o out.png] [--json]",
+CommandRegistration blurCmd({"blur",
+                             "blur IMAGE [--sigma S] [-o out.png] [--json]",
                              "Gaussian blur in CIELAB (the smoothing used by the pipelines).",
                              {{"o", true, "output PNG"},
                               {"sigma", true, "blur sigma in pixels (default 2)"},

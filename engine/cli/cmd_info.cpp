@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "cli.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
 
 namespace wt::cli {
 namespace {
@@ -29,9 +29,8 @@ Status runInfo(const Args& a) {
     w.endObject();
     std::printf("%s\n", w.str().c_str());
   } else {
-    std::printf("%s: %s %dx%d, %d channel%s, %d-bit\n", path.c_str(), i.format.c_str(),
-                i.width, i.height, i.channels, i.channels == 1 ? "" : "s",
-                i.is16Bit ? 16 : 8);
+    std::printf("%s: %s %dx%d, %d channel%s, %d-bit\n", path.c_str(), i.format.c_str(), i.width,
+                i.height, i.channels, i.channels == 1 ? "" : "s", i.is16Bit ? 16 : 8);
   }
   return Status::ok();
 }
@@ -48,20 +47,22 @@ Status runParams(const Args& a) {
       group = s.group;
       std::printf("\n[%s]\n", s.group);
     }
-    std::printf("  --%-20s %-6s default %-10g range [%g, %g]  %s\n", s.name,
-                paramTypeName(s.type), s.def, s.min, s.max, s.label);
+    std::printf("  --%-20s %-6s default %-10g range [%g, %g]  %s\n", s.name, paramTypeName(s.type),
+                s.def, s.min, s.max, s.label);
   }
   std::printf("\npresets:\n");
   for (const auto& p : presets()) std::printf("  \"%s\"\n", p.name);
   return Status::ok();
 }
 
-CommandRegistration infoCmd({"info", "info IMAGE [--json]",
+CommandRegistration infoCmd({"info",
+                             "info IMAGE [--json]",
                              "Print an image's format, size and channels.",
                              {{"json", false, "print JSON"}},
                              {"limits"},
                              runInfo});
-CommandRegistration paramsCmd({"params", "params [--json]",
+CommandRegistration paramsCmd({"params",
+                               "params [--json]",
                                "Print the parameter registry (names, ranges, defaults).",
                                {{"json", false, "print the registry as JSON"}},
                                {},

@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "cli.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/metrics.h"
-#include "wholetone/region_graph.h"
-#include "wholetone/segment.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/segment/metrics.h"
+#include "wholetone/segment/segment.h"
+#include "wholetone/threshold/region_graph.h"
 
 namespace wt::cli {
 namespace {

@@ -31,18 +31,18 @@
 #include <vector>
 
 #include "cli.h"
-#include "wholetone/anneal.h"
-#include "wholetone/edge_lines.h"
-#include "wholetone/energy.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/morphology.h"
-#include "wholetone/postprocess.h"
-#include "wholetone/region_graph.h"
-#include "wholetone/render.h"
-#include "wholetone/segment.h"
-#include "wholetone/svg.h"
-#include "wholetone/trace.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/segment/segment.h"
+#include "wholetone/threshold/anneal.h"
+#include "wholetone/threshold/edge_lines.h"
+#include "wholetone/threshold/energy.h"
+#include "wholetone/threshold/morphology.h"
+#include "wholetone/threshold/postprocess.h"
+#include "wholetone/threshold/region_graph.h"
+#include "wholetone/vector/raster.h"
+#include "wholetone/vector/svg.h"
+#include "wholetone/vector/trace.h"
 
 namespace wt::cli {
 namespace {

@@ -6,11 +6,12 @@
 #include <ctime>
 
 #include "cli.h"
-#include "wholetone/image.h"
-#include "wholetone/json.h"
-#include "wholetone/render.h"
-#include "wholetone/svg.h"
-#include "wholetone/trace.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/vector/pbm.h"
+#include "wholetone/vector/raster.h"
+#include "wholetone/vector/svg.h"
+#include "wholetone/vector/trace.h"
 
 namespace wt::cli {
 namespace {

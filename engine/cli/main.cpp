@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cli.h"
-#include "wholetone/version.h"
+#include "wholetone/core/version.h"
 
 namespace {
 
@@ -47,7 +47,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::fprintf(stderr, "wholetone: unknown command '%s' (see wholetone --help)\n",
-               args[0].c_str());
+  std::fprintf(stderr, "wholetone: unknown command '%s' (see wholetone --help)\n", args[0].c_str());
   return 2;
 }

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "wholetone/image.h"
+#include "wholetone/core/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   wt::DecodeLimits limits;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "fuzz_input.h"
-#include "wholetone/region_graph.h"
-#include "wholetone/session.h"
+#include "wholetone/threshold/region_graph.h"
+#include "wholetone/threshold/session.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   wt::fuzz::Input in(data, size);
@@ -23,8 +23,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     labels.height = in.range(0, 24);
     labels.numRegions = in.range(0, 40) - 2;  // may be too small or negative
     const size_t n = size_t(labels.width) * size_t(labels.height);
-    if (in.byte() & 1) labels.labels.resize(n);
-    else labels.labels.resize(n + in.range(0, 3));
+    if (in.byte() & 1)
+      labels.labels.resize(n);
+    else
+      labels.labels.resize(n + in.range(0, 3));
     for (auto& l : labels.labels) l = int32_t(in.byte() % 40) - 1;
     wt::IntImage f;
     f.width = (in.byte() & 7) ? labels.width : in.range(0, 24);
@@ -39,8 +41,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (size_t p = 0; p < n; ++p) {
         const int32_t l = s.labels[p];
         if (l < 0 || l >= s.numRegions) abort();
-        if (featureOf[size_t(l)] == INT64_MIN) featureOf[size_t(l)] = f.values[p];
-        else if (featureOf[size_t(l)] != f.values[p]) abort();  // region spans two features
+        if (featureOf[size_t(l)] == INT64_MIN)
+          featureOf[size_t(l)] = f.values[p];
+        else if (featureOf[size_t(l)] != f.values[p])
+          abort();  // region spans two features
       }
     }
   }

@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "wholetone/params.h"
+#include "wholetone/core/params.h"
 
 namespace wt::fuzz {
 

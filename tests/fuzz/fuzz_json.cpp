@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "wholetone/json.h"
+#include "wholetone/core/json.h"
 
 namespace {
 // Re-encodes a parsed value; parsing that again must give the same text.

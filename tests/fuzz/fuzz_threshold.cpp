@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "fuzz_input.h"
-#include "wholetone/session.h"
+#include "wholetone/threshold/session.h"
 
 namespace {
 

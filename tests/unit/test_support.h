@@ -1,14 +1,15 @@
 // test_support.h - shared helpers for the Catch2 tests.
 #pragma once
 
-#include <catch2/catch.hpp>
-#include <algorithm>
-#include <string>
 #include <sys/stat.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <string>
 #include <vector>
 
-#include "wholetone/image.h"
-#include "wholetone/session.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/threshold/session.h"
 
 namespace wt::test {
 
@@ -56,9 +57,9 @@ inline Progress runToEnd(Session& s) {
 }  // namespace wt::test
 
 // Skip the rest of a test case, loudly, when ../shared/data is absent.
-#define WT_REQUIRE_SHARED_DATA(dirVar)                                              \
-  const std::string dirVar = ::wt::test::dataDir();                                 \
-  if (dirVar.empty()) {                                                             \
+#define WT_REQUIRE_SHARED_DATA(dirVar)                                            \
+  const std::string dirVar = ::wt::test::dataDir();                               \
+  if (dirVar.empty()) {                                                           \
     WARN("SKIPPED: ../shared/data not found next to the project; test needs it"); \
-    return;                                                                         \
+    return;                                                                       \
   }

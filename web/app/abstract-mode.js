@@ -1,6 +1,6 @@
 // abstract-mode.js - the "Region abstraction" mode of the studio (GI 2020,
 // "Image Abstraction through Overlapping Region Growth"; engine:
-// region_growth.h abstractImage). The mode switch picks artistic
+// abstract/abstraction.h abstractImage). The mode switch picks artistic
 // thresholding or region abstraction; in abstraction mode the style
 // (modal | rdp | fourier | bw | palette) and its parameters come from the
 // registry group "regiongrowth" (sliders generated like every other

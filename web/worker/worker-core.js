@@ -191,7 +191,7 @@
           reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
           return;
         }
-        // The same result from `lanes` lane workers (region_growth.h
+        // The same result from `lanes` lane workers (abstract/lanes.h
         // growAbstractionLane / abstractImageFromLanes); the reply comes later.
         // Fail fast: the lanes check the values before growing; the reference
         // is only read at the end, so it is checked here.

@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   pid_t pid = fork();
-  if (pid < 0) { perror("fork"); return 2; }
+  if (pid < 0) {
+    perror("fork");
+    return 2;
+  }
   if (pid == 0) {
     execvp(argv[1], argv + 1);
     perror(argv[1]);
@@ -23,7 +26,10 @@ int main(int argc, char** argv) {
   }
   int status = 0;
   struct rusage ru;
-  if (wait4(pid, &status, 0, &ru) < 0) { perror("wait4"); return 2; }
+  if (wait4(pid, &status, 0, &ru) < 0) {
+    perror("wait4");
+    return 2;
+  }
   double ms = (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
               (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) / 1e3;
   fprintf(stderr, "WTCPU %.3f\n", ms);

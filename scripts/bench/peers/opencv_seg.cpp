@@ -33,9 +33,9 @@
 #include <string>
 #include <vector>
 
-#include "wholetone/image.h"
-#include "wholetone/metrics.h"
-#include "wholetone/segment.h"
+#include "wholetone/core/image_io.h"
+#include "wholetone/segment/metrics.h"
+#include "wholetone/segment/segment.h"
 
 namespace {
 

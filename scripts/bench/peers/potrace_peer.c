@@ -36,7 +36,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   FILE* f = fopen(argv[1], "rb");
-  if (!f) { perror(argv[1]); return 2; }
+  if (!f) {
+    perror(argv[1]);
+    return 2;
+  }
   int w, h;
   if (fscanf(f, "P4 %d %d", &w, &h) != 2 || w <= 0 || h <= 0) {
     fprintf(stderr, "%s: not a P4 PBM\n", argv[1]);
@@ -45,7 +48,10 @@ int main(int argc, char** argv) {
   fgetc(f);
   size_t rowBytes = (size_t)(w + 7) / 8;
   unsigned char* raw = malloc(rowBytes * h);
-  if (fread(raw, 1, rowBytes * h, f) != rowBytes * h) { fprintf(stderr, "truncated\n"); return 2; }
+  if (fread(raw, 1, rowBytes * h, f) != rowBytes * h) {
+    fprintf(stderr, "truncated\n");
+    return 2;
+  }
   fclose(f);
   /* potrace bitmaps: words of potrace_word, most significant bit leftmost,
    * row y at map + y*dy, y = 0 the bottom row (as potrace's own reader). */
@@ -75,7 +81,10 @@ int main(int argc, char** argv) {
     potrace_state_t* st = potrace_trace(param, &bm);
     ms[r] = nowMs() - t0;
     cpu[r] = cpuMs() - c0;
-    if (!st || st->status != POTRACE_STATUS_OK) { fprintf(stderr, "potrace_trace failed\n"); return 1; }
+    if (!st || st->status != POTRACE_STATUS_OK) {
+      fprintf(stderr, "potrace_trace failed\n");
+      return 1;
+    }
     paths = segments = 0;
     for (potrace_path_t* p = st->plist; p; p = p->next) {
       ++paths;
@@ -85,10 +94,14 @@ int main(int argc, char** argv) {
   }
   qsort(ms, reps, sizeof(double), cmpd);
   qsort(cpu, reps, sizeof(double), cmpd);
-  printf("{\"ms\":%.3f,\"minMs\":%.3f,\"cpuMs\":%.3f,\"paths\":%ld,\"segments\":%ld,"
-         "\"width\":%d,\"height\":%d}\n",
-         ms[reps / 2], ms[0], cpu[reps / 2], paths, segments, w, h);
+  printf(
+      "{\"ms\":%.3f,\"minMs\":%.3f,\"cpuMs\":%.3f,\"paths\":%ld,\"segments\":%ld,"
+      "\"width\":%d,\"height\":%d}\n",
+      ms[reps / 2], ms[0], cpu[reps / 2], paths, segments, w, h);
   potrace_param_free(param);
-  free(ms); free(cpu); free(map); free(raw);
+  free(ms);
+  free(cpu);
+  free(map);
+  free(raw);
   return 0;
 }

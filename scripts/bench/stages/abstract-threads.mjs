@@ -3,7 +3,7 @@
 // on 2 threads; the wasm CLI runs them one after another, so its column shows
 // what the split costs on one core (lanes stop hidden regions a little later).
 // The picture is byte-identical to the one-lane run (tests/unit/
-// test_region_growth_exact.cpp, tests/node/abstract.test.mjs).
+// tests/unit/abstract/test_lanes.cpp, tests/node/abstract.test.mjs).
 const full = process.env.BENCH_ABSTRACT_FULL === '1';
 export default {
   name: 'abstract-regiongrowth-threads2',

@@ -2,7 +2,7 @@
 // budget (growth-budget 0), default growth-mode fast: every region that may
 // own a pixel is grown to completion; regions that provably own none stop
 // early, which leaves the result byte-identical (tests/unit/
-// test_region_growth_exact.cpp). The speed goals of issue 6 are for about
+// tests/unit/abstract/test_growth_exact.cpp). The speed goals of issue 6 are for about
 // 1,200 seeds at 480x320 and about 4,000 seeds at 1024x680; the tiger photo
 // gives ~1,240 seeds at its own 481x321 with the default detail threshold (3),
 // and ~3,970 at 1024x680 with threshold 1.5 (the upscaled copy is smoother).

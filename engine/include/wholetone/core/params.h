@@ -1,0 +1,73 @@
+// params.h - the parameter registry: the one source of truth for every
+// user-facing parameter (name, type, default, range, step, label, help,
+// group). The CLI derives its flags (--NAME VALUE) and --help from it,
+// `wholetone params --json` prints it, the wasm module hands it to the page
+// (paramSpecs()) which builds its sliders from it, and presets are named
+// value sets over it. Add a parameter by adding one row to kParams in
+// engine/src/core/params.cpp.
+//
+// Validation: ParamSet::set rejects unknown names, non-finite values,
+// values outside [min, max], non-integers for Int/Bool/Enum parameters, with
+// a message naming the parameter and its range.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "wholetone/core/status.h"
+
+namespace wt {
+
+enum class ParamType { Int, Float, Bool, Enum };
+
+struct ParamSpec {
+  const char* name;  // kebab-case; the CLI flag is "--" + name
+  ParamType type;
+  double def;  // for Enum: index into choices
+  double min;
+  double max;
+  double step;          // slider step
+  const char* label;    // short UI label
+  const char* help;     // one sentence
+  const char* group;    // "limits", "segment", "meanshift", "fh", ...
+  const char* choices;  // Enum only: comma-separated names; else ""
+};
+
+const std::vector<ParamSpec>& paramSpecs();
+const ParamSpec* findParam(const std::string& name);
+std::vector<std::string> enumChoices(const ParamSpec& spec);
+const char* paramTypeName(ParamType t);
+
+// A set of parameter values over the registry (defaults when unset).
+class ParamSet {
+ public:
+  Status set(const std::string& name, double value);
+  // Parses text as the parameter's type: numbers, "true"/"false" for Bool,
+  // a choice name (or index) for Enum.
+  Status setFromString(const std::string& name, const std::string& text);
+  double get(const std::string& name) const;  // default if unset; asserts name
+  int getInt(const std::string& name) const { return int(get(name)); }
+  bool getBool(const std::string& name) const { return get(name) != 0.0; }
+  std::string getChoice(const std::string& name) const;
+  bool isSet(const std::string& name) const { return values_.count(name) != 0; }
+  const std::map<std::string, double>& explicitValues() const { return values_; }
+
+ private:
+  std::map<std::string, double> values_;
+};
+
+struct Preset {
+  const char* name;
+  const char* description;
+  std::vector<std::pair<const char*, double>> values;  // unnamed -> default
+};
+const std::vector<Preset>& presets();
+const Preset* findPreset(const std::string& name);
+// Reset every parameter of the preset's groups, then apply its values.
+Status applyPreset(const std::string& name, ParamSet& params);
+
+// The registry and presets as JSON (for `params --json` and paramSpecs()).
+std::string paramSpecsJson();
+
+}  // namespace wt

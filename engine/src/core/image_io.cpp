@@ -1,0 +1,352 @@
+// image_io.cpp - decoding (stb_image) and PNG encoding (stb_image_write), with
+// the size check before any pixel allocation. See image.h.
+#include "wholetone/core/image_io.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_NO_STDIO
+#define STBI_NO_HDR  // no float images: photos only
+#define STBI_NO_LINEAR
+#define STBI_FAILURE_USERMSG
+#include <stb_image.h>
+
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO
+#include <stb_image_write.h>
+
+namespace wt {
+
+Result<std::vector<uint8_t>> readFileBytes(const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return Status(StatusCode::NotFound, path + ": no such file");
+  if (S_ISDIR(st.st_mode)) return Status(StatusCode::IoError, path + ": is a directory");
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f)
+    return Status(StatusCode::IoError, path + ": cannot be read (" + std::strerror(errno) + ")");
+  std::vector<uint8_t> bytes;
+  uint8_t buf[1 << 16];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
+  bool bad = std::ferror(f) != 0;
+  std::fclose(f);
+  if (bad) return Status(StatusCode::IoError, path + ": read error");
+  return bytes;
+}
+
+Status writeFileBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f)
+    return Status(StatusCode::IoError, path + ": cannot be written (" + std::strerror(errno) + ")");
+  size_t n = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
+  bool bad = n != bytes.size();
+  if (std::fclose(f) != 0) bad = true;
+  if (bad) return Status(StatusCode::IoError, path + ": write failed");
+  return Status::ok();
+}
+
+namespace {
+
+std::string sniffFormat(const uint8_t* d, size_t n) {
+  auto starts = [&](const char* magic, size_t len) {
+    return n >= len && std::memcmp(d, magic, len) == 0;
+  };
+  if (starts("\x89PNG", 4)) return "png";
+  if (starts("\xFF\xD8", 2)) return "jpeg";
+  if (starts("BM", 2)) return "bmp";
+  if (starts("GIF8", 4)) return "gif";
+  if (starts("8BPS", 4)) return "psd";
+  if (n >= 2 && d[0] == 'P' && d[1] >= '1' && d[1] <= '6') return "pnm";
+  if (starts("\x53\x80\xF6\x34", 4)) return "pic";
+  return "tga";  // TGA has no magic number; stb accepts it by its header
+}
+
+// stb_image 2.27 (Debian's) writes past its Huffman tables when a JPEG DHT
+// table declares more than 256 codes (found by tests/fuzz/fuzz_decode; fixed
+// upstream in 2.28). Walk the JPEG's marker segments, including those between
+// the scans of a progressive file, and refuse such a table before stb sees it.
+// Returns false for a DHT table with more than 256 codes; anything else
+// (truncation, unknown markers) is left to stb to report.
+bool jpegHuffmanTablesSane(const uint8_t* d, size_t n) {
+  size_t p = 2;  // after SOI
+  while (p + 1 < n) {
+    if (d[p] != 0xFF) {  // entropy-coded data: skip to the next marker
+      ++p;
+      continue;
+    }
+    const uint8_t m = d[p + 1];
+    if (m == 0xFF) {  // fill byte
+      ++p;
+      continue;
+    }
+    if (m == 0x00 || m == 0x01 || (m >= 0xD0 && m <= 0xD8)) {  // stuffed byte, TEM, RSTn, SOI
+      p += 2;
+      continue;
+    }
+    if (m == 0xD9) return true;  // EOI
+    if (p + 3 >= n) return true;
+    const size_t len = size_t(d[p + 2]) << 8 | d[p + 3];
+    if (m == 0xC4) {
+      // As stb reads it: tables while the segment has bytes left (the last
+      // one may run past the segment; bytes past the file read as 0).
+      auto at = [&](size_t i) -> size_t { return i < n ? d[i] : 0; };
+      for (size_t q = p + 4; q < p + 2 + len;) {
+        size_t codes = 0;
+        for (size_t i = 1; i <= 16; ++i) codes += at(q + i);
+        if (codes > 256) return false;
+        q += 17 + codes;
+      }
+    }
+    if (len < 2) return true;  // stb reports the bad length
+    p += 2 + len;
+  }
+  return true;
+}
+
+// Width and height straight from the header of PNG, GIF, BMP and JPEG files.
+// stb refuses to even report the size of very large images, but a user must
+// be told "too large" rather than "not an image".
+bool headerDimensions(const uint8_t* d, size_t n, int& w, int& h) {
+  auto be32 = [&](size_t o) {
+    return int64_t(d[o]) << 24 | int64_t(d[o + 1]) << 16 | int64_t(d[o + 2]) << 8 | d[o + 3];
+  };
+  auto le16 = [&](size_t o) { return int(d[o]) | int(d[o + 1]) << 8; };
+  int64_t W = 0, H = 0;
+  if (n >= 24 && std::memcmp(d, "\x89PNG", 4) == 0 && std::memcmp(d + 12, "IHDR", 4) == 0) {
+    W = be32(16);
+    H = be32(20);
+  } else if (n >= 10 && std::memcmp(d, "GIF8", 4) == 0) {
+    W = le16(6);
+    H = le16(8);
+  } else if (n >= 26 && d[0] == 'B' && d[1] == 'M') {
+    W = int32_t(uint32_t(le16(18)) | uint32_t(le16(20)) << 16);
+    H = int32_t(uint32_t(le16(22)) | uint32_t(le16(24)) << 16);
+    if (H < 0) H = -H;
+  } else if (n >= 4 && d[0] == 0xFF && d[1] == 0xD8) {
+    size_t o = 2;
+    while (o + 9 < n && d[o] == 0xFF) {
+      uint8_t m = d[o + 1];
+      size_t len = size_t(d[o + 2]) << 8 | d[o + 3];
+      if ((m >= 0xC0 && m <= 0xCF) && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+        H = int(d[o + 5]) << 8 | d[o + 6];
+        W = int(d[o + 7]) << 8 | d[o + 8];
+        break;
+      }
+      o += 2 + len;
+    }
+  }
+  if (W <= 0 || H <= 0 || W > 0x7fffffff || H > 0x7fffffff) return false;
+  w = int(W);
+  h = int(H);
+  return true;
+}
+
+std::string reasonText() {
+  const char* r = stbi_failure_reason();
+  return r ? r : "unknown decoder error";
+}
+
+// A failed stb decode: "out of memory" when stb could not allocate (wasm
+// near its maximum memory), else a corrupt file.
+Status decodeFailure(const ImageInfo& info) {
+  const std::string reason = reasonText();
+  if (reason == "outofmem" || reason == "Out of memory")
+    return tooLarge("out of memory decoding the " + std::to_string(info.width) + "x" +
+                    std::to_string(info.height) + " " + info.format + " image");
+  return badData("truncated or corrupt " + info.format + " image (" + reason + ")");
+}
+
+}  // namespace
+
+Result<ImageInfo> probeImage(const uint8_t* data, size_t size) {
+  if (size == 0) return badData("empty file (0 bytes), not an image");
+  if (size > size_t(0x7fffffff)) return tooLarge("file larger than 2 GiB");
+  // Before any stb call: stb parses Huffman tables even to report the size,
+  // and it accepts any number of 0xFF fill bytes before the SOI marker.
+  if (data[0] == 0xFF) {
+    size_t s = 0;
+    while (s < size && data[s] == 0xFF) ++s;
+    if (s < size && data[s] == 0xD8 && !jpegHuffmanTablesSane(data + s - 1, size - s + 1))
+      return badData("truncated or corrupt jpeg (a Huffman table has more than 256 codes)");
+  }
+  int w = 0, h = 0, comp = 0;
+  if (!stbi_info_from_memory(data, int(size), &w, &h, &comp)) {
+    std::string reason = reasonText();
+    // stb declines to size huge images; report them by their header size.
+    if (!headerDimensions(data, size, w, h) || int64_t(w) * h < (int64_t(1) << 24))
+      return badData("not a recognised image (" + reason + ")");
+    comp = 0;
+  }
+  ImageInfo info;
+  info.format = sniffFormat(data, size);
+  info.width = w;
+  info.height = h;
+  info.channels = comp;
+  info.is16Bit = stbi_is_16_bit_from_memory(data, int(size)) != 0;
+  if (w <= 0 || h <= 0) return badData("image has no pixels");
+  return info;
+}
+
+namespace {
+
+Status checkLimits(const ImageInfo& info, const DecodeLimits& limits) {
+  int64_t px = int64_t(info.width) * int64_t(info.height);
+  if (px > limits.maxPixels)
+    return tooLarge("image is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                    " (" + std::to_string(px) + " pixels), above the limit of " +
+                    std::to_string(limits.maxPixels) + " pixels");
+  return Status::ok();
+}
+
+}  // namespace
+
+Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {
+  auto info = probeImage(data, size);
+  if (!info) return info.status();
+  WT_RETURN_IF_ERROR(checkLimits(info.value(), limits));
+  int w = 0, h = 0, comp = 0;
+  stbi_uc* px = stbi_load_from_memory(data, int(size), &w, &h, &comp, 4);
+  if (!px) return decodeFailure(info.value());
+  ImageRGBA8 img;
+  img.width = w;
+  img.height = h;
+  img.pixels.assign(px, px + size_t(w) * size_t(h) * 4);
+  stbi_image_free(px);
+  return img;
+}
+
+Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& limits) {
+  auto bytes = readFileBytes(path);
+  if (!bytes) return bytes.status();
+  auto img = decodeImage(bytes.value().data(), bytes.value().size(), limits);
+  if (!img) return Status(img.status().code(), path + ": " + img.status().message());
+  return img;
+}
+
+Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {
+  auto info = probeImage(data, size);
+  if (!info) return info.status();
+  WT_RETURN_IF_ERROR(checkLimits(info.value(), limits));
+  IntImage out;
+  int w = 0, h = 0, comp = 0;
+  const int ch = info.value().channels;
+  if (info.value().is16Bit && ch <= 2) {
+    stbi_us* px = stbi_load_16_from_memory(data, int(size), &w, &h, &comp, 1);
+    if (!px) return decodeFailure(info.value());
+    out.values.assign(px, px + size_t(w) * size_t(h));
+    stbi_image_free(px);
+  } else {
+    const int want = ch <= 2 ? 1 : 3;
+    stbi_uc* px = stbi_load_from_memory(data, int(size), &w, &h, &comp, want);
+    if (!px) return decodeFailure(info.value());
+    const size_t n = size_t(w) * size_t(h);
+    out.values.resize(n);
+    for (size_t i = 0; i < n; ++i)
+      out.values[i] =
+          want == 1 ? px[i]
+                    : (int32_t(px[3 * i]) << 16) | (int32_t(px[3 * i + 1]) << 8) | px[3 * i + 2];
+    stbi_image_free(px);
+  }
+  out.width = w;
+  out.height = h;
+  return out;
+}
+
+namespace {
+
+void appendBytes(std::vector<uint8_t>* out, const void* data, int size) {
+  const uint8_t* p = static_cast<const uint8_t*>(data);
+  out->insert(out->end(), p, p + size);
+}
+void writeFunc(void* ctx, void* data, int size) {
+  appendBytes(static_cast<std::vector<uint8_t>*>(ctx), data, size);
+}
+
+uint32_t crc32(const uint8_t* d, size_t n, uint32_t crc = 0) {
+  static uint32_t table[256];
+  static bool init = false;
+  if (!init) {
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      table[i] = c;
+    }
+    init = true;
+  }
+  crc = ~crc;
+  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ d[i]) & 0xFF] ^ (crc >> 8);
+  return ~crc;
+}
+
+void putBE32(std::vector<uint8_t>& o, uint32_t v) {
+  o.push_back(uint8_t(v >> 24));
+  o.push_back(uint8_t(v >> 16));
+  o.push_back(uint8_t(v >> 8));
+  o.push_back(uint8_t(v));
+}
+
+void pngChunk(std::vector<uint8_t>& o, const char* type, const uint8_t* data, size_t n) {
+  putBE32(o, uint32_t(n));
+  size_t start = o.size();
+  o.insert(o.end(), type, type + 4);
+  if (n) o.insert(o.end(), data, data + n);
+  putBE32(o, crc32(o.data() + start, n + 4));
+}
+
+}  // namespace
+
+std::vector<uint8_t> encodePngRGBA(const ImageRGBA8& img) {
+  std::vector<uint8_t> out;
+  stbi_write_png_to_func(writeFunc, &out, img.width, img.height, 4, img.pixels.data(),
+                         img.width * 4);
+  return out;
+}
+
+std::vector<uint8_t> encodePngGray8(int width, int height, const std::vector<uint8_t>& grey) {
+  std::vector<uint8_t> out;
+  stbi_write_png_to_func(writeFunc, &out, width, height, 1, grey.data(), width);
+  return out;
+}
+
+std::vector<uint8_t> encodePngGray16(int width, int height, const std::vector<uint16_t>& values) {
+  // Filter type 1 (Sub) on every row: labels are piecewise constant, so the
+  // differences are mostly zero and compress well.
+  const size_t rowBytes = size_t(width) * 2;
+  std::vector<uint8_t> raw(size_t(height) * (rowBytes + 1));
+  for (int y = 0; y < height; ++y) {
+    uint8_t* row = &raw[size_t(y) * (rowBytes + 1)];
+    row[0] = 1;
+    uint16_t prev = 0;
+    for (int x = 0; x < width; ++x) {
+      uint16_t v = values[size_t(y) * size_t(width) + size_t(x)];
+      // Sub filter works per byte with bpp = 2.
+      uint8_t hi = uint8_t(v >> 8), lo = uint8_t(v & 0xFF);
+      uint8_t phi = uint8_t(prev >> 8), plo = uint8_t(prev & 0xFF);
+      row[1 + 2 * x] = uint8_t(hi - phi);
+      row[2 + 2 * x] = uint8_t(lo - plo);
+      prev = v;
+    }
+  }
+  int zlen = 0;
+  unsigned char* z = stbi_zlib_compress(raw.data(), int(raw.size()), &zlen, 8);
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::vector<uint8_t> ihdr;
+  putBE32(ihdr, uint32_t(width));
+  putBE32(ihdr, uint32_t(height));
+  ihdr.push_back(16);  // bit depth
+  ihdr.push_back(0);   // greyscale
+  ihdr.push_back(0);
+  ihdr.push_back(0);
+  ihdr.push_back(0);
+  pngChunk(out, "IHDR", ihdr.data(), ihdr.size());
+  pngChunk(out, "IDAT", z, size_t(zlen));
+  pngChunk(out, "IEND", nullptr, 0);
+  STBIW_FREE(z);
+  return out;
+}
+
+}  // namespace wt

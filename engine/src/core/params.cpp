@@ -1,0 +1,370 @@
+// params.cpp - the parameter registry table (see params.h). One row per
+// parameter; groups keep each paper stage's controls together.
+#include "wholetone/core/params.h"
+
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "wholetone/core/json.h"
+
+namespace wt {
+
+namespace {
+
+using T = ParamType;
+
+// clang-format off
+const std::vector<ParamSpec> kParams = {
+  // ---- limits ---------------------------------------------------------------
+  {"max-pixels", T::Int, 40e6, 1, 400e6, 1e6, "Maximum pixels",
+   "Images with more pixels than this are refused before decoding.", "limits", ""},
+  {"max-regions", T::Int, 1e6, 1, 50e6, 1e5, "Maximum regions",
+   "Segmentations (after feature splits) with more regions than this are refused; raise a "
+   "region size or downscale.", "limits", ""},
+
+  // ---- segmentation (Xu & Kaplan section 2; segmenters of issue 3) ----------
+  {"method", T::Enum, 0, 0, 5, 1, "Segmenter",
+   "Oversegmentation method that produces the regions.", "segment",
+   "meanshift,fh,slic,slico,quickshift,regiongrowth"},
+  // Mean shift (Comaniciu & Meer 2002, EDISON defaults)
+  {"hs", T::Int, 7, 1, 100, 1, "Spatial bandwidth",
+   "Mean shift spatial radius hs in pixels.", "meanshift", ""},
+  {"hr", T::Float, 6.5, 0.1, 100, 0.1, "Range bandwidth",
+   "Mean shift colour radius hr in CIELUV units.", "meanshift", ""},
+  {"min-region", T::Int, 20, 0, 100000, 1, "Minimum region",
+   "Regions smaller than this many pixels are merged into their most similar neighbour.", "meanshift", ""},
+  {"ms-speedup", T::Enum, 2, 0, 2, 1, "Mean shift speed-up",
+   "none: every pixel climbs to its own mode (exact); medium: pixels on a converging path inherit its mode (EDISON's medium); high: also pixels close in colour inside each window (EDISON's high).",
+   "meanshift", "none,medium,high"},
+  {"ms-colour", T::Enum, 0, 0, 1, 1, "Mean shift colour space",
+   "edison: EDISON's L*u*v* of the sRGB code values without linearisation (what hr 6.5 was tuned for); cieluv: true CIELUV of linear sRGB.",
+   "meanshift", "edison,cieluv"},
+  // Felzenszwalb-Huttenlocher 2004
+  {"fh-sigma", T::Float, 0.5, 0, 10, 0.1, "Smoothing sigma",
+   "Gaussian smoothing before graph segmentation.", "fh", ""},
+  {"fh-k", T::Float, 300, 0, 100000, 10, "Scale k",
+   "Larger k prefers larger regions.", "fh", ""},
+  {"fh-min-size", T::Int, 20, 0, 100000, 1, "Minimum size",
+   "Regions smaller than this are merged with a neighbour.", "fh", ""},
+  // Default 4-connected: it is ~1.7x faster than 8-connected and, after the
+  // 4-connected relabelling every segmenter needs, has the better boundary
+  // recall on the BSDS photos (see the issue note's metric table).
+  {"fh-graph", T::Enum, 1, 0, 1, 1, "Pixel graph",
+   "Grid graph: 8-connected as in the paper, or 4-connected as in OpenCV's ximgproc.", "fh",
+   "8-connected,4-connected"},
+  // SLIC / SLICO (Achanta et al. 2012)
+  {"slic-region-size", T::Int, 10, 2, 1000, 1, "Region size",
+   "Approximate superpixel side length in pixels.", "slic", ""},
+  {"slic-compactness", T::Float, 10, 0.01, 100, 0.5, "Compactness",
+   "Weight of spatial distance against colour distance (SLIC's ruler m; SLICO: first iteration only).",
+   "slic", ""},
+  {"slic-iterations", T::Int, 10, 1, 100, 1, "Iterations",
+   "k-means iterations.", "slic", ""},
+  {"slic-merge", T::Enum, 0, 0, 1, 1, "Fragment merge",
+   "Small disconnected fragments join the largest neighbour (the paper) or the most similar one.",
+   "slic", "largest,similar"},
+  // QuickShift (Vedaldi & Soatto 2008)
+  // Defaults as scikit-image's quickshift (kernel_size 5, max_dist 10, ratio 1 on CIELAB).
+  {"qs-kernel-size", T::Float, 5, 0.5, 30, 0.5, "Kernel size",
+   "Width sigma of the Gaussian density kernel in pixels.", "quickshift", ""},
+  {"qs-max-dist", T::Float, 10, 1, 200, 1, "Maximum distance",
+   "Links longer than this (in the joint space) are cut.", "quickshift", ""},
+  {"qs-ratio", T::Float, 1, 0, 1, 0.05, "Colour ratio",
+   "Weight of CIELAB colour against pixel distance (0: space only, 1: colour weighs fully).", "quickshift", ""},
+
+  // ---- overlapping region growth (GI 2020 "Image Abstraction through Overlapping Region Growth")
+  {"detail-sigma", T::Float, 2, 0, 50, 0.1, "Detail blur sigma",
+   "Gaussian sigma of the smoothed copy whose difference from L* is the detail layer (section 3.1).", "regiongrowth", ""},
+  {"detail-threshold", T::Float, 3, 0, 100, 0.1, "Detail threshold",
+   "Detail values beyond +-this (L* units) are high positive/negative and form seed components (section 3.1).", "regiongrowth", ""},
+  {"seed-min-size", T::Int, 10, 1, 1000000, 1, "Minimum component size",
+   "Detail components with fewer pixels than this make no seed (paper: 10).", "regiongrowth", ""},
+  {"hops", T::Int, 10, 1, 255, 1, "Hops h",
+   "Path length h of the halting rule: baseline T at h hops, window of the last h edges (paper: 10).", "regiongrowth", ""},
+  {"growth-k", T::Float, 100, 0.001, 1000000, 1, "Termination factor k",
+   "Growth along a path stops when its last h edges cost k times the baseline T or more (paper: 100).", "regiongrowth", ""},
+  {"growth-budget", T::Int, 0, 0, 100000000, 1000, "Region budget (not in paper)",
+   "0 grows every region to completion as the paper does; N > 0 is an approximation: each region stops after its N cheapest pixels (much faster, different result).", "regiongrowth", ""},
+  {"growth-mode", T::Enum, 0, 0, 2, 1, "Growth mode",
+   "All three give the paper's result. fast: regions that provably own no pixel stop early (their sizes become lower bounds; the rdp and fourier styles, which draw every region, always grow them fully); full: every region grown to completion; reference: the straightforward implementation, for checking.",
+   "regiongrowth", "fast,full,reference"},
+  {"rdp-epsilon", T::Float, 4, 0, 100, 0.1, "RDP epsilon",
+   "Ramer-Douglas-Peucker tolerance in pixels for the rdp style (paper: 4).", "regiongrowth", ""},
+  {"fourier-coefficients", T::Int, 7, 2, 1000, 1, "Fourier coefficients",
+   "Lowest-frequency Fourier shape descriptors kept by the fourier style (paper: 7).", "regiongrowth", ""},
+  {"palette-k", T::Int, 6, 1, 256, 1, "Palette size k",
+   "Number of k-means colours taken from the reference image for the palette style.", "regiongrowth", ""},
+  {"background-sigma", T::Float, 3, 0, 50, 0.1, "Background blur sigma",
+   "Gaussian sigma of the smoothed photo under the rdp and fourier shapes.", "regiongrowth", ""},
+  {"bw-level", T::Float, 50, 0, 100, 1, "Black/white level",
+   "Regions whose modal colour has L* below this become black in the bw style.", "regiongrowth", ""},
+  {"style", T::Enum, 0, 0, 4, 1, "Abstraction style",
+   "modal colours, RDP-simplified or Fourier-smoothed boundaries, per-region black and white, or a reference palette.",
+   "regiongrowth", "modal,rdp,fourier,bw,palette"},
+
+  // ---- threads (native CLI only; not shown in the web page, whose wasm is
+  // single-threaded) -------------------------------------------------------------
+  {"growth-threads", T::Int, 1, 1, 64, 1, "Growth threads",
+   "Overlapping region growth splits its regions into this many independent lanes, grown on as "
+   "many threads (the native CLI; wasm runs them one after another). The picture is the same for "
+   "every value; only the work counters of the report change.", "threads", ""},
+
+  // ---- artistic thresholding energy (Xu & Kaplan section 3) ------------------
+  {"w-col", T::Float, 1, 0, 10, 0.05, "Colour weight",
+   "Weight of C_col: match each region's luminance.", "energy", ""},
+  {"w-area", T::Float, 0, 0, 10, 0.05, "Area weight",
+   "Weight of C_area: match the target black area.", "energy", ""},
+  {"target-area", T::Float, 0.5, 0, 1, 0.01, "Target black area",
+   "Fraction of the image that C_area wants black.", "energy", ""},
+  {"w-alike", T::Float, 1, 0, 10, 0.05, "Contrast weight (alike)",
+   "Weight of C_alike: penalise equal colours across contrasting boundaries.", "energy", ""},
+  {"w-opp", T::Float, 1, 0, 10, 0.05, "Similarity weight (opposite)",
+   "Weight of C_opp: penalise opposite colours across similar boundaries.", "energy", ""},
+  {"w-group", T::Float, 0, 0, 10, 0.05, "Feature homogeneity weight",
+   "Weight of C_group: one colour per high-level feature.", "energy", ""},
+  {"exponent", T::Float, 0.2, 0.01, 1, 0.01, "Contrast exponent",
+   "Exponent applied to colour differences in C_alike and C_opp (paper: 1/5).", "energy", ""},
+  {"p", T::Float, 2, 1, 100, 0.1, "Feature penalty",
+   "p_ij for boundaries between different high-level features (>= 1).", "energy", ""},
+
+  // ---- optimiser (Xu & Kaplan sections 4 and 6) ------------------------------
+  {"subgraph", T::Int, 4, 1, 8, 1, "Subgraph size",
+   "Regions optimised together in each move (2^k colourings in Gray-code order).", "anneal", ""},
+  {"seed", T::Int, 1, 0, 2147483647, 1, "Seed",
+   "Random seed: same seed, same result.", "anneal", ""},
+  {"algorithm", T::Enum, 0, 0, 1, 1, "Optimiser",
+   "default: the paper's annealer in calibrated units plus a zero-temperature polish with area swaps; paper: the plain paper algorithm.",
+   "anneal", "default,paper"},
+  {"initial-temperature", T::Float, 100, 0.001, 1e6, 1, "Initial temperature",
+   "Annealing starts at this temperature (paper: 100).", "anneal", ""},
+  {"cooling", T::Float, 0.99, 0.5, 0.99999, 0.001, "Cooling factor",
+   "Temperature factor after each sweep over all regions (paper: 0.99).", "anneal", ""},
+  {"patience", T::Int, 200, 1, 100000, 1, "Patience",
+   "Stop when the best assignment has survived this many temperature changes (paper: 200).", "anneal", ""},
+  {"random-proposal", T::Float, 0.05, 0, 1, 0.01, "Random proposals",
+   "Probability of proposing a random colouring of the subgraph instead of its best one.", "anneal", ""},
+  {"reheat", T::Float, 5, 0, 1000, 0.5, "Reheat",
+   "Temperature added when weights, target, subgraph size or fixes change during a run.", "anneal", ""},
+  {"temperature-unit", T::Enum, 0, 0, 2, 1, "Temperature unit",
+   "typical: T=100 is one typical single-region energy change; regions: energy x regions; energy: raw.",
+   "anneal", "typical,regions,energy"},
+  {"restarts", T::Int, 3, 0, 1000, 1, "Restarts",
+   "Default algorithm with w-area > 0: extra independent runs from derived seeds; the best is kept.", "anneal", ""},
+  {"max-visits", T::Int, 10000000, 0, 2000000000, 100000, "Work bound",
+   "Default algorithm: at most this many region visits per run (0: no bound). When regions x the schedule's nominal sweeps (1,117 at cooling 0.99, patience 200) exceed three quarters of it, cooling and patience are compressed so the run still goes hot to cold within the bound; graphs up to ~6,700 regions are unaffected.",
+   "anneal", ""},
+
+  // ---- post-processing (Xu & Kaplan section 5) --------------------------------
+  {"open", T::Int, 0, 0, 20, 1, "OPEN iterations",
+   "Graph morphology OPEN: removes small black pockets.", "post", ""},
+  {"close", T::Int, 0, 0, 20, 1, "CLOSE iterations",
+   "Graph morphology CLOSE: fills small white holes.", "post", ""},
+  {"area-threshold", T::Float, 0, 0, 1000000, 1, "Area threshold",
+   "Neighbours smaller than this many pixels do not take part in OPEN/CLOSE.", "post", ""},
+  {"edge-threshold", T::Float, 1, 0, 1, 0.01, "Edge threshold",
+   "Neighbours whose colour distance exceeds this do not take part in OPEN/CLOSE.", "post", ""},
+  {"edge-lines", T::Float, 1, 0, 1, 0.01, "Edge line threshold",
+   "Draw a line between same-coloured neighbours whose colour distance exceeds this (1: none).", "post", ""},
+  {"line-width", T::Float, 1.5, 0.25, 20, 0.25, "Line width",
+   "Width of edge lines in pixels.", "post", ""},
+
+  // ---- vectorisation (Selinger 2003) ------------------------------------------
+  {"turdsize", T::Int, 2, 0, 100000, 1, "Speckle size",
+   "Paths enclosing this many pixels or fewer are dropped (potrace's turdsize).", "trace", ""},
+  {"alphamax", T::Float, 1, 0, 1.3334, 0.05, "Corner threshold",
+   "Smoothness: 0 gives a polygon, 1.3334 no corners (potrace's alphamax).", "trace", ""},
+  {"opttolerance", T::Float, 0.2, 0, 5, 0.05, "Curve tolerance",
+   "Curve optimisation tolerance (potrace's opttolerance; 0 disables).", "trace", ""},
+  {"fill-rule", T::Enum, 0, 0, 1, 1, "Fill rule",
+   "SVG fill rule of the traced paths.", "trace", "evenodd,nonzero"},
+  {"turn-policy", T::Enum, 0, 0, 3, 1, "Turn policy",
+   "Which colour joins at a diagonal pixel pair (potrace's turnpolicy).", "trace",
+   "minority,majority,black,white"},
+  {"compound-path", T::Bool, 0, 0, 1, 1, "One compound path",
+   "Write all fills as one SVG path instead of one path per shape.", "trace", ""},
+  {"physical-width", T::Float, 0, 0, 10000, 1, "Width (mm)",
+   "Physical SVG width in millimetres (0: size in pixels); height keeps the aspect.", "trace", ""},
+};
+// clang-format on
+
+// Presets named after the rows of the paper's Figure 9. Parameters of the
+// "energy" and "post" groups that a preset does not name are reset to their
+// defaults, so a preset always means the same picture.
+const std::vector<Preset> kPresets = {
+    {"Colour only",
+     "Thresholded luminance per region (Figure 5).",
+     {{"w-col", 1}, {"w-area", 0}, {"w-alike", 0}, {"w-opp", 0}, {"w-group", 0}}},
+    {"Colour and boundary",
+     "Luminance plus boundary contrast.",
+     {{"w-col", 1}, {"w-area", 0}, {"w-alike", 1}, {"w-opp", 1}, {"w-group", 0}}},
+    {"Colour, boundary, 86% black",
+     "Boundary contrast with a mostly black image.",
+     {{"w-col", 1}, {"w-area", 1}, {"target-area", 0.86}, {"w-alike", 1}, {"w-opp", 1}}},
+    {"Colour, boundary contrast, and morphology",
+     "Contrast, then OPEN and CLOSE.",
+     {{"w-col", 1}, {"w-alike", 1}, {"w-opp", 1}, {"open", 1}, {"close", 1}}},
+    {"Colour, boundary contrast, morphology, and 10% black",
+     "A light image.",
+     {{"w-col", 1},
+      {"w-area", 1},
+      {"target-area", 0.10},
+      {"w-alike", 1},
+      {"w-opp", 1},
+      {"open", 1},
+      {"close", 1}}},
+    {"Colour, 80% black, boundary, fixed white foreground",
+     "Mostly black; fix the foreground white by clicking it (or via features).",
+     {{"w-col", 1}, {"w-area", 1}, {"target-area", 0.80}, {"w-alike", 1}, {"w-opp", 1}}},
+};
+
+std::string rangeText(const ParamSpec& s) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.10g, %.10g]", s.min, s.max);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& paramSpecs() { return kParams; }
+
+const ParamSpec* findParam(const std::string& name) {
+  for (const auto& s : kParams)
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+std::vector<std::string> enumChoices(const ParamSpec& spec) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char* c = spec.choices; *c; ++c) {
+    if (*c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += *c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+const char* paramTypeName(ParamType t) {
+  switch (t) {
+    case ParamType::Int: return "int";
+    case ParamType::Float: return "float";
+    case ParamType::Bool: return "bool";
+    case ParamType::Enum: return "enum";
+  }
+  return "?";
+}
+
+Status ParamSet::set(const std::string& name, double value) {
+  const ParamSpec* s = findParam(name);
+  if (!s) return invalidArgument("unknown parameter '" + name + "'");
+  if (!std::isfinite(value))
+    return invalidArgument("parameter '" + name + "' must be a finite number in " + rangeText(*s));
+  if (value < s->min || value > s->max) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.10g", value);
+    return invalidArgument("parameter '" + name + "' = " + buf + " is outside its range " +
+                           rangeText(*s));
+  }
+  if (s->type != ParamType::Float && value != std::floor(value))
+    return invalidArgument("parameter '" + name + "' must be a whole number in " + rangeText(*s));
+  values_[name] = value;
+  return Status::ok();
+}
+
+Status ParamSet::setFromString(const std::string& name, const std::string& text) {
+  const ParamSpec* s = findParam(name);
+  if (!s) return invalidArgument("unknown parameter '" + name + "'");
+  if (s->type == ParamType::Enum) {
+    auto choices = enumChoices(*s);
+    for (size_t i = 0; i < choices.size(); ++i)
+      if (choices[i] == text) return set(name, double(i));
+    std::string all;
+    for (auto& c : choices) all += (all.empty() ? "" : "|") + c;
+    return invalidArgument("parameter '" + name + "' must be one of " + all + ", not '" + text +
+                           "'");
+  }
+  if (s->type == ParamType::Bool) {
+    if (text == "true" || text == "1") return set(name, 1);
+    if (text == "false" || text == "0") return set(name, 0);
+    return invalidArgument("parameter '" + name + "' must be true or false, not '" + text + "'");
+  }
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  double v = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0')
+    return invalidArgument("parameter '" + name + "' needs a number in " + rangeText(*s) +
+                           ", not '" + text + "'");
+  return set(name, v);
+}
+
+double ParamSet::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it != values_.end()) return it->second;
+  const ParamSpec* s = findParam(name);
+  assert(s && "parameter missing from the registry");
+  return s ? s->def : 0.0;
+}
+
+std::string ParamSet::getChoice(const std::string& name) const {
+  const ParamSpec* s = findParam(name);
+  if (!s) return "";
+  auto choices = enumChoices(*s);
+  size_t i = size_t(get(name));
+  return i < choices.size() ? choices[i] : "";
+}
+
+const std::vector<Preset>& presets() { return kPresets; }
+
+const Preset* findPreset(const std::string& name) {
+  for (const auto& p : kPresets)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+Status applyPreset(const std::string& name, ParamSet& params) {
+  const Preset* p = findPreset(name);
+  if (!p) return invalidArgument("unknown preset '" + name + "'");
+  ParamSet next = params;
+  for (const auto& s : kParams)
+    if (std::strcmp(s.group, "energy") == 0 || std::strcmp(s.group, "post") == 0)
+      WT_RETURN_IF_ERROR(next.set(s.name, s.def));
+  for (const auto& kv : p->values) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
+  params = next;
+  return Status::ok();
+}
+
+std::string paramSpecsJson() {
+  JsonWriter w;
+  w.beginObject().key("params").beginArray();
+  for (const auto& s : kParams) {
+    w.beginObject();
+    w.key("name").value(s.name).key("type").value(paramTypeName(s.type));
+    w.key("default").value(s.def).key("min").value(s.min).key("max").value(s.max);
+    w.key("step").value(s.step).key("label").value(s.label).key("help").value(s.help);
+    w.key("group").value(s.group);
+    if (s.type == ParamType::Enum) {
+      w.key("choices").beginArray();
+      for (auto& c : enumChoices(s)) w.value(c);
+      w.endArray();
+    }
+    w.endObject();
+  }
+  w.endArray().key("presets").beginArray();
+  for (const auto& p : kPresets) {
+    w.beginObject().key("name").value(p.name).key("description").value(p.description);
+    w.key("values").beginObject();
+    for (const auto& kv : p.values) w.key(kv.first).value(kv.second);
+    w.endObject().endObject();
+  }
+  w.endArray().endObject();
+  return w.str();
+}
+
+}  // namespace wt

@@ -1,0 +1,107 @@
+// resize.cpp - separable area-averaging resampling. See resize.h.
+#include "wholetone/imgproc/resize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace wt {
+
+namespace {
+
+// For each destination index, the source span [first, last] and weights.
+struct Span {
+  int first = 0;
+  std::vector<double> w;
+};
+
+std::vector<Span> spans(int srcN, int dstN) {
+  std::vector<Span> out(static_cast<size_t>(dstN));
+  const double scale = double(srcN) / dstN;
+  for (int i = 0; i < dstN; ++i) {
+    double a = i * scale, b = (i + 1) * scale;
+    if (scale < 1) {  // upscaling: a one-source-pixel-wide box centred on the target
+      double c = (i + 0.5) * scale - 0.5;
+      a = c;
+      b = c + 1;
+    }
+    int first = std::max(0, int(std::floor(a)));
+    int last = std::min(srcN - 1, int(std::ceil(b)) - 1);
+    Span s;
+    s.first = first;
+    double total = 0;
+    for (int k = first; k <= last; ++k) {
+      double lo = std::max(a, double(k)), hi = std::min(b, double(k + 1));
+      double w = std::max(0.0, hi - lo);
+      s.w.push_back(w);
+      total += w;
+    }
+    if (total <= 0) {
+      s.w.assign(1, 1.0);
+      total = 1;
+    }
+    for (double& w : s.w) w /= total;
+    out[size_t(i)] = std::move(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<ImageRGBA8> resizeArea(const ImageRGBA8& src, int width, int height) {
+  if (width < 1 || height < 1 || width > 65535 || height > 65535)
+    return invalidArgument("resize target " + std::to_string(width) + "x" + std::to_string(height) +
+                           " must be between 1 and 65535 per side");
+  if (src.width < 1 || src.height < 1) return invalidArgument("cannot resize an empty image");
+  const auto sx = spans(src.width, width), sy = spans(src.height, height);
+  // Horizontal pass into doubles (width x src.height x 4).
+  std::vector<double> tmp(size_t(width) * size_t(src.height) * 4);
+  for (int y = 0; y < src.height; ++y) {
+    const uint8_t* row = &src.pixels[size_t(y) * size_t(src.width) * 4];
+    for (int x = 0; x < width; ++x) {
+      const Span& s = sx[size_t(x)];
+      double acc[4] = {0, 0, 0, 0};
+      for (size_t k = 0; k < s.w.size(); ++k) {
+        const uint8_t* p = row + size_t(s.first + int(k)) * 4;
+        for (int c = 0; c < 4; ++c) acc[c] += s.w[k] * p[c];
+      }
+      double* o = &tmp[(size_t(y) * size_t(width) + size_t(x)) * 4];
+      for (int c = 0; c < 4; ++c) o[c] = acc[c];
+    }
+  }
+  ImageRGBA8 out;
+  out.width = width;
+  out.height = height;
+  out.pixels.resize(size_t(width) * size_t(height) * 4);
+  std::vector<double> acc(size_t(width) * 4);
+  for (int y = 0; y < height; ++y) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    const Span& s = sy[size_t(y)];
+    for (size_t k = 0; k < s.w.size(); ++k) {
+      const double* row = &tmp[size_t(s.first + int(k)) * size_t(width) * 4];
+      for (size_t j = 0; j < acc.size(); ++j) acc[j] += s.w[k] * row[j];
+    }
+    uint8_t* o = &out.pixels[size_t(y) * size_t(width) * 4];
+    for (size_t j = 0; j < acc.size(); ++j)
+      o[j] = uint8_t(std::min(255.0, std::max(0.0, std::floor(acc[j] + 0.5))));
+  }
+  return out;
+}
+
+void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH) {
+  outW = width;
+  outH = height;
+  if (int64_t(width) * height <= maxPixels) return;
+  double s = std::sqrt(double(maxPixels) / (double(width) * height));
+  outW = std::max(1, int(std::floor(width * s)));
+  outH = std::max(1, int(std::floor(height * s)));
+  while (int64_t(outW) * outH > maxPixels) {
+    if (outW >= outH)
+      --outW;
+    else
+      --outH;
+  }
+}
+
+}  // namespace wt

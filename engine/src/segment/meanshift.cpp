@@ -1,0 +1,569 @@
+// meanshift.cpp - mean shift segmentation in the style of EDISON
+// (Comaniciu & Meer 2002, "Mean shift: a robust approach toward feature space
+// analysis", PAMI 24(5); section 4 "discontinuity preserving filtering",
+// section 5 "mean shift segmentation"). See segment.h for the contract.
+//
+// Stages (paper section / EDISON step):
+//   1. L*u*v* conversion, alpha over white: ms-colour edison (default) uses
+//      EDISON's RGBtoLUV (sRGB matrix on the code values, no linearisation;
+//      hr = 6.5 is tuned for that scale, and it reproduces EDISON's region
+//      counts), cieluv uses color.h toLuv (true CIELUV).
+//   2. Joint spatial-range mean-shift filtering, section 4: every pixel's
+//      window (uniform kernels: a spatial disc of radius hs times a range ball
+//      of radius hr, EDISON's default kernel) climbs to a mode. As in EDISON
+//      the L* difference counts double once the window's L* exceeds 80, and a
+//      window has converged when its squared shift drops under 0.01.
+//      Speed-ups (ms-speedup): none = every pixel climbs on its own;
+//      medium = EDISON's basin of attraction: pixels the path crosses whose
+//      colour is within hr/sqrt(2) of the window join its mode, and a path that
+//      reaches an already converged pixel inherits that pixel's mode; high =
+//      medium plus: pixels inside any window of the path whose colour is
+//      within sqrt(0.1) hr of the window join its mode.
+//   3. Connected components of equal filtered colour (every channel within
+//      0.1, EDISON's LUV_treshold; 4-connected here where EDISON uses
+//      8-neighbours, so every region is 4-connected by construction).
+//   4. Mode fusion, section 5 step 2: adjacent regions whose modes are closer
+//      than hr/2 are joined (EDISON's transitive closure), repeated until no
+//      pair is joined; a fused region's mode is the area-weighted mean.
+//   5. Pruning, section 5 step 3: regions of fewer than min-region pixels
+//      are joined to the adjacent region with the closest mode, repeated
+//      until none is left.
+//
+// The window search walks the spatial lattice row by row over the disc's
+// bounding columns, four pixels at a time, with a branch-free spatial and
+// range test over planar L/u/v arrays (no bucket lists; padding columns of
+// far-away colour remove the scalar tail). Accumulation order is fixed, so
+// results are bit-identical natively and in wasm.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "simd4.h"
+#include "wholetone/core/color.h"
+#include "wholetone/core/detmath.h"
+#include "wholetone/segment/segment.h"
+
+namespace wt {
+
+namespace {
+
+// EDISON's constants (ms.h / msImageProcessor.cpp).
+constexpr double kConvergence = 0.01;    // squared shift, pixels^2 + Luv^2
+constexpr int kMaxIterations = 100;      // EDISON's LIMIT
+constexpr double kBasinDistance2 = 0.5;  // TC_DIST_FACTOR, normalised squared range distance
+constexpr double kHighDistance2 = 0.1;   // EDISON's speed threshold for HIGH_SPEEDUP
+constexpr double kBrightL = 80.0;        // above this L*, L* differences count double
+constexpr double kFuseDistance2 = 0.25;  // modes closer than hr/2 are fused
+constexpr double kConnectLuv =
+    0.1;  // per-channel tolerance of "equal" filtered colour (EDISON's LUV_treshold)
+constexpr int kMaxFusePasses = 100;
+
+enum class Speedup { None = 0, Medium = 1, High = 2 };
+
+using detail::anyTrue;
+using detail::load4;
+using detail::mask;
+using detail::splat;
+using detail::V4;
+using detail::V4i;
+
+// Planar image of normalised range values (Luv / hr).
+// Rows have stride w + kPad; the kPad extra columns hold kFar so they never
+// fall inside a window.
+constexpr int kPad = 3;
+constexpr float kFar = 1e18f;
+struct RangePlanes {
+  int w = 0, h = 0, stride = 0;
+  std::vector<float> L, u, v;
+  size_t at(size_t i) const { return (i / size_t(w)) * size_t(stride) + i % size_t(w); }
+};
+
+struct WindowSums {
+  int count = 0;
+  double x = 0, y = 0, L = 0, u = 0, v = 0;
+};
+
+// The uniform-kernel window of mean shift: spatial disc (x - cx)^2 + (y - cy)^2
+// < hs^2 and range distance (normalised, L weighted by wL) < 1.
+class Window {
+ public:
+  Window(const RangePlanes& p, double hs) : p_(p), hs_(hs), hs2_(hs * hs) {}
+
+  // Sums over the window centred at (cx, cy, L, u, v). If mark is non-null,
+  // pixels with range distance below markD2 whose mark is 0 are set to 2 and
+  // appended to list (EDISON's high speed-up).
+  template <bool kMark>
+  WindowSums sums(double cx, double cy, float cL, float cu, float cv, float wL,
+                  uint8_t* mark = nullptr, std::vector<int32_t>* list = nullptr,
+                  float markD2 = 0) const {
+    const int w = p_.w, h = p_.h;
+    const V4 one = splat(1.0f), vcL = splat(cL), vcu = splat(cu), vcv = splat(cv), vwL = splat(wL),
+             vmark = splat(markD2);
+    const V4 iota = {0.0f, 1.0f, 2.0f, 3.0f};
+    V4 aN = splat(0), aX = aN, aY = aN, aL = aN, aU = aN, aV = aN;
+    int r0 = int(std::floor(cy - hs_)), r1 = int(std::ceil(cy + hs_));
+    r0 = std::max(r0, 0);
+    r1 = std::min(r1, h - 1);
+    const float fcx = float(cx), hs2f = float(hs2_);
+    const int x0 = std::max(0, int(std::floor(cx - hs_)));
+    const int x1 = std::min(w - 1, int(std::ceil(cx + hs_)));
+    // Column offsets x - cx of the first block (exact in float: small values
+    // with the fraction of cx); each block adds 4.
+    const V4 dx0 = splat(float(x0) - fcx) + iota, four = splat(4.0f);
+    for (int r = r0; r <= r1; ++r) {
+      const float dy = float(r) - float(cy);
+      const float dy2 = dy * dy;
+      const float rem = hs2f - dy2;  // in the disc: dx^2 < rem
+      if (!(rem > 0)) continue;
+      const size_t base = size_t(r) * size_t(p_.stride);
+      const float* Lr = p_.L.data() + base;
+      const float* ur = p_.u.data() + base;
+      const float* vr = p_.v.data() + base;
+      const V4 vrem = splat(rem);
+      V4 rowN = splat(0), dx = dx0;
+      // Blocks of 4 pixels over the disc's bounding columns, branch-free
+      // (GCC/clang vector extensions: SSE2 natively, simd128 or scalar code
+      // in wasm; the same arithmetic everywhere). The planes carry 3 padding
+      // columns of far-away colour, so the last block needs no scalar tail.
+      for (int x = x0; x <= x1; x += 4) {
+        const V4 L = load4(Lr + x), U = load4(ur + x), V = load4(vr + x);
+        const V4 dL = L - vcL, du = U - vcu, dv = V - vcv;
+        const V4 d = vwL * dL * dL + du * du + dv * dv;
+        const V4i in = (d < one) & (dx * dx < vrem);
+        const V4 m = mask(in, one);
+        rowN += m;
+        aX += m * dx;
+        aL += m * L;
+        aU += m * U;
+        aV += m * V;
+        if (kMark && anyTrue(in & (d < vmark)))
+          markSpan(Lr, ur, vr, size_t(r) * size_t(w), x, std::min(x + 3, x1), fcx, dy2, hs2f, cL,
+                   cu, cv, wL, markD2, mark, list);
+        dx += four;
+      }
+      aN += rowN;
+      aY += rowN * splat(float(r));
+    }
+    WindowSums s;
+    for (int k = 0; k < 4; ++k) {
+      s.count += int(aN[k]);
+      s.x += double(aX[k]);  // offsets from cx
+      s.y += double(aY[k]);
+      s.L += double(aL[k]);
+      s.u += double(aU[k]);
+      s.v += double(aV[k]);
+    }
+    s.x += double(s.count) * double(fcx);
+    return s;
+  }
+
+ private:
+  // EDISON's high speed-up: in-window pixels closer than markD2 in colour
+  // that have no mode yet join the current path.
+  static void markSpan(const float* Lr, const float* ur, const float* vr, size_t imageBase, int xa,
+                       int xb, float cx, float dy2, float hs2, float cL, float cu, float cv,
+                       float wL, float markD2, uint8_t* mark, std::vector<int32_t>* list) {
+    for (int x = xa; x <= xb; ++x) {
+      const float dx = float(x) - cx;
+      if (!(dx * dx + dy2 < hs2)) continue;
+      const float dL = Lr[x] - cL, du = ur[x] - cu, dv = vr[x] - cv;
+      const float d = wL * dL * dL + du * du + dv * dv;
+      if (d < markD2 && mark[imageBase + size_t(x)] == 0) {
+        mark[imageBase + size_t(x)] = 2;
+        list->push_back(int32_t(imageBase + size_t(x)));
+      }
+    }
+  }
+
+  const RangePlanes& p_;
+  double hs_, hs2_;
+};
+
+// Stage 2: mean-shift filtering (section 4).
+void meanShiftFilter(const RangePlanes& p, double hs, double hr, Speedup speed,
+                     std::vector<float>& mode) {
+  const int w = p.w, h = p.h;
+  const size_t n = size_t(w) * size_t(h);
+  mode.assign(n * 3, 0.0f);
+  const Window win(p, hs);
+  const float brightL = float(kBrightL / hr);
+  const double hr2 = hr * hr;
+  std::vector<uint8_t> table;  // 0 = no mode yet, 1 = mode known, 2 = on the current path
+  std::vector<int32_t> list;
+  if (speed != Speedup::None) {
+    table.assign(n, 0);
+    list.reserve(4096);
+  }
+  const float highD2 = float(kHighDistance2);
+
+  for (size_t i = 0; i < n; ++i) {
+    if (speed != Speedup::None && table[i] == 1) continue;
+    list.clear();
+    const size_t pi = p.at(i);
+    double y[5] = {double(i % size_t(w)), double(i / size_t(w)), p.L[pi], p.u[pi], p.v[pi]};
+    auto windowMean = [&](double m[5]) {
+      const float cL = float(y[2]);
+      const float wL = cL > brightL ? 4.0f : 1.0f;
+      WindowSums s = speed == Speedup::High
+                         ? win.sums<true>(y[0], y[1], cL, float(y[3]), float(y[4]), wL,
+                                          table.data(), &list, highD2)
+                         : win.sums<false>(y[0], y[1], cL, float(y[3]), float(y[4]), wL);
+      if (s.count == 0) {
+        for (int k = 0; k < 5; ++k) m[k] = y[k];
+        return;
+      }
+      const double inv = 1.0 / double(s.count);
+      m[0] = s.x * inv;
+      m[1] = s.y * inv;
+      m[2] = s.L * inv;
+      m[3] = s.u * inv;
+      m[4] = s.v * inv;
+    };
+    auto shift2 = [&](const double m[5]) {
+      const double dx = m[0] - y[0], dy = m[1] - y[1];
+      const double dL = m[2] - y[2], du = m[3] - y[3], dv = m[4] - y[4];
+      return dx * dx + dy * dy + (dL * dL + du * du + dv * dv) * hr2;
+    };
+
+    double m[5];
+    windowMean(m);
+    double mv = shift2(m);
+    bool inherited = false;
+    for (int it = 1; mv >= kConvergence && it < kMaxIterations; ++it) {
+      for (int k = 0; k < 5; ++k) y[k] = m[k];
+      if (speed != Speedup::None) {
+        // Basin of attraction (EDISON's medium speed-up).
+        const int cx = int(y[0] + 0.5), cy = int(y[1] + 0.5);
+        const size_t c = size_t(cy) * size_t(w) + size_t(cx);
+        if (c != i && table[c] != 2) {
+          const size_t pc = p.at(c);
+          const double dL = p.L[pc] - y[2], du = p.u[pc] - y[3], dv = p.v[pc] - y[4];
+          if (dL * dL + du * du + dv * dv < kBasinDistance2) {
+            if (table[c] == 0) {
+              table[c] = 2;
+              list.push_back(int32_t(c));
+            } else {
+              y[2] = mode[3 * c];
+              y[3] = mode[3 * c + 1];
+              y[4] = mode[3 * c + 2];
+              inherited = true;
+              break;
+            }
+          }
+        }
+      }
+      windowMean(m);
+      mv = shift2(m);
+    }
+    if (!inherited)
+      for (int k = 0; k < 5; ++k) y[k] = m[k];
+    const float mL = float(y[2]), mu = float(y[3]), mvv = float(y[4]);
+    mode[3 * i] = mL;
+    mode[3 * i + 1] = mu;
+    mode[3 * i + 2] = mvv;
+    if (speed != Speedup::None) {
+      table[i] = 1;
+      for (int32_t q : list) {
+        table[size_t(q)] = 1;
+        mode[3 * size_t(q)] = mL;
+        mode[3 * size_t(q) + 1] = mu;
+        mode[3 * size_t(q) + 2] = mvv;
+      }
+    }
+  }
+}
+
+// Union-find over region ids; the smaller id becomes the root.
+struct UnionFind {
+  std::vector<int32_t> parent;
+  void reset(int n) {
+    parent.resize(size_t(n));
+    for (int i = 0; i < n; ++i) parent[size_t(i)] = i;
+  }
+  int32_t find(int32_t a) {
+    while (parent[size_t(a)] != a) {
+      parent[size_t(a)] = parent[size_t(parent[size_t(a)])];
+      a = parent[size_t(a)];
+    }
+    return a;
+  }
+  bool unite(int32_t a, int32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    if (a < b)
+      parent[size_t(b)] = a;
+    else
+      parent[size_t(a)] = b;
+    return true;
+  }
+};
+
+// Regions with their modes (normalised Luv) and areas.
+struct Regions {
+  int count = 0;
+  std::vector<int32_t> labels;  // per pixel
+  std::vector<double> mode;     // 3 per region
+  std::vector<int64_t> area;
+};
+
+// Stage 3: 4-connected components of equal filtered colour; the region's mode
+// is its first pixel's (EDISON's Connect/Fill, with 4-neighbours).
+void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regions& R) {
+  const size_t n = size_t(w) * size_t(h);
+  R.labels.assign(n, -1);
+  R.mode.clear();
+  R.area.clear();
+  std::vector<int32_t> stack;
+  stack.reserve(1024);
+  const float t = float(tol);
+  auto same = [&](size_t a, size_t b) {
+    return std::fabs(mode[3 * a] - mode[3 * b]) < t &&
+           std::fabs(mode[3 * a + 1] - mode[3 * b + 1]) < t &&
+           std::fabs(mode[3 * a + 2] - mode[3 * b + 2]) < t;
+  };
+  int32_t next = 0;
+  for (size_t s = 0; s < n; ++s) {
+    if (R.labels[s] >= 0) continue;
+    const int32_t id = next++;
+    R.labels[s] = id;
+    R.mode.push_back(mode[3 * s]);
+    R.mode.push_back(mode[3 * s + 1]);
+    R.mode.push_back(mode[3 * s + 2]);
+    int64_t area = 1;
+    stack.clear();
+    stack.push_back(int32_t(s));
+    while (!stack.empty()) {
+      const size_t p = size_t(stack.back());
+      stack.pop_back();
+      const int x = int(p % size_t(w)), y = int(p / size_t(w));
+      auto visit = [&](size_t q) {
+        if (R.labels[q] < 0 && same(p, q)) {
+          R.labels[q] = id;
+          ++area;
+          stack.push_back(int32_t(q));
+        }
+      };
+      if (x + 1 < w) visit(p + 1);
+      if (x > 0) visit(p - 1);
+      if (y + 1 < h) visit(p + size_t(w));
+      if (y > 0) visit(p - size_t(w));
+    }
+    R.area.push_back(area);
+  }
+  R.count = next;
+}
+
+// Applies the unions in uf: new dense ids in order of the old ids' roots,
+// area-weighted modes (EDISON's step 4 of TransitiveClosure and Prune).
+void applyUnions(UnionFind& uf, Regions& R, std::vector<int32_t>& remap,
+                 std::vector<double>& modeBuf, std::vector<int64_t>& areaBuf) {
+  const int n = R.count;
+  remap.assign(size_t(n), -1);
+  int next = 0;
+  for (int i = 0; i < n; ++i) {
+    const int32_t root = uf.find(i);
+    if (remap[size_t(root)] < 0) remap[size_t(root)] = next++;
+    remap[size_t(i)] = remap[size_t(root)];
+  }
+  modeBuf.assign(size_t(next) * 3, 0.0);
+  areaBuf.assign(size_t(next), 0);
+  for (int i = 0; i < n; ++i) {
+    const size_t j = size_t(remap[size_t(i)]);
+    const double a = double(R.area[size_t(i)]);
+    modeBuf[3 * j] += a * R.mode[3 * size_t(i)];
+    modeBuf[3 * j + 1] += a * R.mode[3 * size_t(i) + 1];
+    modeBuf[3 * j + 2] += a * R.mode[3 * size_t(i) + 2];
+    areaBuf[j] += R.area[size_t(i)];
+  }
+  for (int j = 0; j < next; ++j) {
+    const double inv = 1.0 / double(areaBuf[size_t(j)]);
+    for (int k = 0; k < 3; ++k) modeBuf[3 * size_t(j) + size_t(k)] *= inv;
+  }
+  for (auto& l : R.labels) l = remap[size_t(l)];
+  R.mode.swap(modeBuf);
+  R.area.swap(areaBuf);
+  R.count = next;
+}
+
+// Calls f(a, b) for every 4-adjacent pixel pair with different labels,
+// skipping immediate repeats of the same pair along a row.
+template <typename F>
+void forEachAdjacentPair(int w, int h, const std::vector<int32_t>& labels, F f) {
+  for (int y = 0; y < h; ++y) {
+    const int32_t* row = labels.data() + size_t(y) * size_t(w);
+    const int32_t* below = y + 1 < h ? row + w : nullptr;
+    int32_t lastA = -1, lastB = -1, lastC = -1, lastD = -1;
+    for (int x = 0; x < w; ++x) {
+      const int32_t a = row[x];
+      if (x + 1 < w && row[x + 1] != a && !(a == lastA && row[x + 1] == lastB)) {
+        lastA = a;
+        lastB = row[x + 1];
+        f(a, lastB);
+      }
+      if (below && below[x] != a && !(a == lastC && below[x] == lastD)) {
+        lastC = a;
+        lastD = below[x];
+        f(a, lastD);
+      }
+    }
+  }
+}
+
+// Stage 4: mode fusion (EDISON's transitive closure with InWindow; the L*
+// weighting applies when both modes are bright, since EDISON tests both
+// orders of each pair).
+void fuseModes(int w, int h, double brightL, Regions& R) {
+  UnionFind uf;
+  std::vector<int32_t> remap;
+  std::vector<double> modeBuf;
+  std::vector<int64_t> areaBuf;
+  for (int pass = 0; pass < kMaxFusePasses; ++pass) {
+    uf.reset(R.count);
+    bool merged = false;
+    forEachAdjacentPair(w, h, R.labels, [&](int32_t a, int32_t b) {
+      const double* ma = &R.mode[3 * size_t(a)];
+      const double* mb = &R.mode[3 * size_t(b)];
+      const double dL = ma[0] - mb[0], du = ma[1] - mb[1], dv = ma[2] - mb[2];
+      const double wL = (ma[0] > brightL && mb[0] > brightL) ? 4.0 : 1.0;
+      if (wL * dL * dL + du * du + dv * dv < kFuseDistance2) merged |= uf.unite(a, b);
+    });
+    if (!merged) break;
+    applyUnions(uf, R, remap, modeBuf, areaBuf);
+  }
+}
+
+// Stage 5: pruning of regions smaller than minRegion (EDISON's Prune).
+void pruneSmall(int w, int h, int64_t minRegion, Regions& R) {
+  UnionFind uf;
+  std::vector<int32_t> remap, best;
+  std::vector<double> bestD, modeBuf;
+  std::vector<int64_t> areaBuf;
+  for (;;) {
+    bool anySmall = false;
+    for (int i = 0; i < R.count; ++i) anySmall |= R.area[size_t(i)] < minRegion;
+    if (!anySmall) break;
+    best.assign(size_t(R.count), -1);
+    bestD.assign(size_t(R.count), std::numeric_limits<double>::infinity());
+    auto consider = [&](int32_t a, int32_t b) {
+      if (R.area[size_t(a)] >= minRegion) return;
+      const double* ma = &R.mode[3 * size_t(a)];
+      const double* mb = &R.mode[3 * size_t(b)];
+      const double dL = ma[0] - mb[0], du = ma[1] - mb[1], dv = ma[2] - mb[2];
+      const double d = dL * dL + du * du + dv * dv;
+      if (d < bestD[size_t(a)] || (d == bestD[size_t(a)] && b < best[size_t(a)])) {
+        bestD[size_t(a)] = d;
+        best[size_t(a)] = b;
+      }
+    };
+    forEachAdjacentPair(w, h, R.labels, [&](int32_t a, int32_t b) {
+      consider(a, b);
+      consider(b, a);
+    });
+    uf.reset(R.count);
+    bool merged = false;
+    for (int i = 0; i < R.count; ++i)
+      if (best[size_t(i)] >= 0) merged |= uf.unite(i, best[size_t(i)]);
+    if (!merged) break;  // small regions without neighbours (a tiny image)
+    applyUnions(uf, R, remap, modeBuf, areaBuf);
+  }
+}
+
+// EDISON's RGB -> LUV (msImageProcessor::RGBtoLUV): the 8-bit sRGB code
+// values go through the sRGB/D65 matrix *without* linearisation, then the
+// CIE L*u*v* formulas (Lt = 0.008856, 903.3 below it). hr = 6.5 is tuned for
+// this scale. Alpha is composited over white first, as toLuv does.
+void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
+  constexpr double kUn = 0.19784977571475, kVn = 0.46834507665248;
+  const size_t n = img.size();
+  luv.resize(n * 3);
+  uint32_t lastKey = 0xffffffffu;
+  float last[3] = {0, 0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* px = &img.pixels[4 * i];
+    double c[3];
+    const double a = px[3] / 255.0;
+    for (int k = 0; k < 3; ++k) c[k] = px[3] == 255 ? double(px[k]) : px[k] * a + 255.0 * (1 - a);
+    uint32_t key =
+        px[3] == 255 ? (uint32_t(px[0]) << 16 | uint32_t(px[1]) << 8 | px[2]) : 0xfffffffeu;
+    if (key != lastKey || key == 0xfffffffeu) {
+      const double x = 0.4125 * c[0] + 0.3576 * c[1] + 0.1804 * c[2];
+      const double y = 0.2125 * c[0] + 0.7154 * c[1] + 0.0721 * c[2];
+      const double z = 0.0193 * c[0] + 0.1192 * c[1] + 0.9502 * c[2];
+      const double l0 = y / 255.0;
+      const double L = l0 > 0.008856 ? 116.0 * det::cbrt(l0) - 16.0 : 903.3 * l0;
+      const double d = x + 15 * y + 3 * z;
+      const double up = d != 0 ? 4 * x / d : 4.0, vp = d != 0 ? 9 * y / d : 9.0 / 15.0;
+      last[0] = float(L);
+      last[1] = float(13 * L * (up - kUn));
+      last[2] = float(13 * L * (vp - kVn));
+      lastKey = key;
+    }
+    luv[3 * i] = last[0];
+    luv[3 * i + 1] = last[1];
+    luv[3 * i + 2] = last[2];
+  }
+}
+
+}  // namespace
+
+Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& params) {
+  const double hs = params.get("hs");
+  const double hr = params.get("hr");
+  const int64_t minRegion = int64_t(params.get("min-region"));
+  const int speedIdx = params.getInt("ms-speedup");
+  const int colour = params.getInt("ms-colour");
+  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
+    return invalidArgument("meanshift: the image is empty or its pixel buffer has the wrong size");
+  if (!(hs > 0)) return invalidArgument("meanshift: parameter 'hs' must be > 0");
+  if (!(hr > 0)) return invalidArgument("meanshift: parameter 'hr' must be > 0");
+  if (speedIdx < 0 || speedIdx > 2)
+    return invalidArgument("meanshift: parameter 'ms-speedup' must be none, medium or high");
+  const Speedup speed = Speedup(speedIdx);
+  const int w = photo.width, h = photo.height;
+  const size_t n = photo.size();
+
+  // Stage 1: CIELUV, normalised by hr, as planes.
+  std::vector<float> luv;
+  if (colour == 0)
+    edisonLuv(photo, luv);
+  else
+    toLuv(photo, luv);
+  RangePlanes planes;
+  planes.w = w;
+  planes.h = h;
+  planes.stride = w + kPad;
+  const size_t np = size_t(planes.stride) * size_t(h);
+  planes.L.assign(np, kFar);
+  planes.u.assign(np, kFar);
+  planes.v.assign(np, kFar);
+  const float invHr = float(1.0 / hr);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t q = planes.at(i);
+    planes.L[q] = luv[3 * i] * invHr;
+    planes.u[q] = luv[3 * i + 1] * invHr;
+    planes.v[q] = luv[3 * i + 2] * invHr;
+  }
+
+  // Stage 2: filtering.
+  std::vector<float> mode;
+  meanShiftFilter(planes, hs, hr, speed, mode);
+
+  // Stages 3-5.
+  Regions R;
+  connectModes(w, h, mode, kConnectLuv / hr, R);
+  fuseModes(w, h, kBrightL / hr, R);
+  if (minRegion > 1) pruneSmall(w, h, minRegion, R);
+
+  LabelImage out;
+  out.width = w;
+  out.height = h;
+  out.labels.swap(R.labels);
+  relabelConnected(out);
+  return out;
+}
+
+}  // namespace wt

@@ -1,0 +1,362 @@
+// session.cpp - the pipeline facade. See session.h.
+#include "wholetone/threshold/session.h"
+
+#include <chrono>
+#include <cstring>
+
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/json.h"
+#include "wholetone/segment/segment.h"
+#include "wholetone/threshold/energy.h"
+#include "wholetone/vector/raster.h"
+
+namespace wt {
+
+Status Session::loadImage(const uint8_t* bytes, size_t size) {
+  DecodeLimits limits;
+  limits.maxPixels = int64_t(params_.get("max-pixels"));
+  auto img = decodeImage(bytes, size, limits);
+  if (!img) return img.status();
+  photo_ = img.take();
+  features_ = IntImage();
+  labels_ = LabelImage();
+  graph_ = RegionGraph();
+  fixes_.clear();
+  return Status::ok();
+}
+
+Status Session::setImage(const uint8_t* rgba, size_t size, int width, int height) {
+  if (width <= 0 || height <= 0)
+    return invalidArgument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                           " must be positive");
+  int64_t px = int64_t(width) * height;
+  if (px > int64_t(params_.get("max-pixels")))
+    return tooLarge("image is " + std::to_string(width) + "x" + std::to_string(height) +
+                    ", above the limit of " + std::to_string(int64_t(params_.get("max-pixels"))) +
+                    " pixels");
+  if (size != size_t(px) * 4)
+    return invalidArgument("pixel buffer has " + std::to_string(size) + " bytes, expected " +
+                           std::to_string(size_t(px) * 4) + " (RGBA)");
+  ImageRGBA8 img;
+  img.width = width;
+  img.height = height;
+  img.pixels.assign(rgba, rgba + size);
+  photo_ = std::move(img);
+  features_ = IntImage();
+  labels_ = LabelImage();
+  graph_ = RegionGraph();
+  fixes_.clear();
+  return Status::ok();
+}
+
+// Applies a set of changed parameters to the running optimisation once per
+// kind (one reheat per call, however many weights changed).
+Status Session::applyLive(const std::vector<std::string>& names) {
+  if (!isSegmented()) return Status::ok();
+  bool weights = false, target = false, costs = false, subgraph = false;
+  for (const auto& name : names) {
+    const ParamSpec* s = findParam(name);
+    if (!s) continue;
+    if (name == "target-area")
+      target = true;
+    else if (name == "exponent" || name == "p")
+      costs = true;
+    else if (std::strcmp(s->group, "energy") == 0)
+      weights = true;
+    else if (name == "subgraph")
+      subgraph = true;
+  }
+  auto e = energyParamsFrom(params_);
+  if (!e) return e.status();
+  if (costs) {
+    // The exponent and p change every edge's cost: a fresh optimisation
+    // starts on the new energy (fixes re-applied).
+    auto o = annealOptionsFrom(params_);
+    if (!o) return o.status();
+    WT_RETURN_IF_ERROR(annealer_.init(graph_, e.value(), o.value()));
+    return reapplyFixes();
+  }
+  if (weights) WT_RETURN_IF_ERROR(annealer_.setWeights(e.value().weights));
+  if (target) WT_RETURN_IF_ERROR(annealer_.setTargetArea(e.value().targetArea));
+  if (subgraph) WT_RETURN_IF_ERROR(annealer_.setSubgraphSize(int(params_.get("subgraph"))));
+  return Status::ok();
+}
+
+Status Session::setParam(const std::string& name, double value) {
+  return setParams({{name, value}});
+}
+
+Status Session::setParams(const std::vector<std::pair<std::string, double>>& values) {
+  ParamSet next = params_;
+  for (const auto& kv : values) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
+  auto e = energyParamsFrom(next);  // e.g. all weights zero
+  if (!e) return e.status();
+  auto o = annealOptionsFrom(next);
+  if (!o) return o.status();
+  ParamSet prev = params_;
+  params_ = next;
+  std::vector<std::string> names;
+  for (const auto& kv : values) names.push_back(kv.first);
+  Status s = applyLive(names);
+  if (!s) params_ = prev;
+  return s;
+}
+
+Status Session::setParamText(const std::string& name, const std::string& text) {
+  ParamSet probe = params_;
+  WT_RETURN_IF_ERROR(probe.setFromString(name, text));
+  return setParam(name, probe.get(name));
+}
+
+Status Session::applyPreset(const std::string& name) {
+  ParamSet next = params_;
+  WT_RETURN_IF_ERROR(wt::applyPreset(name, next));
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& spec : paramSpecs())  // only what the preset changes
+    if (next.get(spec.name) != params_.get(spec.name))
+      values.emplace_back(spec.name, next.get(spec.name));
+  return setParams(values);
+}
+
+Status Session::setFeatures(const IntImage& f) {
+  if (!hasImage()) return invalidArgument("load a photo before its feature map");
+  if (f.width != photo_.width || f.height != photo_.height)
+    return invalidArgument("feature map is " + std::to_string(f.width) + "x" +
+                           std::to_string(f.height) + " but the photo is " +
+                           std::to_string(photo_.width) + "x" + std::to_string(photo_.height));
+  if (f.values.size() != size_t(f.width) * size_t(f.height))
+    return invalidArgument("feature map has the wrong number of values");
+  features_ = f;
+  return Status::ok();
+}
+
+void Session::clearFeatures() { features_ = IntImage(); }
+
+Status Session::segment() {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  auto t0 = std::chrono::steady_clock::now();
+  auto seg = wt::segment(photo_, params_);
+  if (!seg) return seg.status();
+  LabelImage labels = seg.take();
+  if (hasFeatures()) {
+    auto split = splitByFeatures(labels, features_);
+    if (!split) return split.status();
+    labels = split.take();
+    WT_RETURN_IF_ERROR(
+        checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
+  }
+  auto graph = buildRegionGraph(labels, photo_, hasFeatures() ? &features_ : nullptr);
+  if (!graph) return graph.status();
+  auto e = energyParamsFrom(params_);
+  if (!e) return e.status();
+  auto o = annealOptionsFrom(params_);
+  if (!o) return o.status();
+  // Commit only when everything succeeded.
+  labels_ = std::move(labels);
+  graph_ = graph.take();
+  WT_RETURN_IF_ERROR(annealer_.init(graph_, e.value(), o.value()));
+  segmentMs_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return reapplyFixes();
+}
+
+Status Session::requireSegmented() const {
+  return isSegmented() ? Status::ok() : invalidArgument("the photo is not segmented yet");
+}
+
+Result<int> Session::regionAt(int x, int y) const {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  if (x < 0 || y < 0 || x >= labels_.width || y >= labels_.height)
+    return invalidArgument("point (" + std::to_string(x) + ", " + std::to_string(y) +
+                           ") is outside the " + std::to_string(labels_.width) + "x" +
+                           std::to_string(labels_.height) + " photo");
+  return int(labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)]);
+}
+
+Status Session::reapplyFixes() {
+  for (const auto& f : fixes_) {
+    auto r = regionAt(f.x, f.y);
+    if (!r) return r.status();
+    WT_RETURN_IF_ERROR(annealer_.fix(r.value(), f.value));
+  }
+  return Status::ok();
+}
+
+Result<int> Session::fixAt(int x, int y, FixValue v) {
+  auto r = regionAt(x, y);
+  if (!r) return r;
+  WT_RETURN_IF_ERROR(annealer_.fix(r.value(), v));
+  // One fix point per region: replace any earlier point in the same region.
+  std::vector<FixPoint> kept;
+  for (const auto& f : fixes_) {
+    auto fr = regionAt(f.x, f.y);
+    if (fr && fr.value() != r.value()) kept.push_back(f);
+  }
+  if (v != FixValue::Free) kept.push_back({x, y, v});
+  fixes_ = std::move(kept);
+  return r;
+}
+
+Status Session::fixRegion(int region, FixValue v) {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  if (region < 0 || region >= graph_.numRegions)
+    return invalidArgument("region id " + std::to_string(region) + " is out of range [0, " +
+                           std::to_string(graph_.numRegions - 1) + "]");
+  // Its first pixel in raster order stands for it.
+  const BBox& bb = graph_.bbox[size_t(region)];
+  for (int y = bb.y0; y < bb.y1; ++y)
+    for (int x = bb.x0; x < bb.x1; ++x)
+      if (labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)] == region) {
+        auto r = fixAt(x, y, v);
+        return r.status();
+      }
+  return Status(StatusCode::Internal, "region " + std::to_string(region) + " has no pixel");
+}
+
+void Session::clearFixes() {
+  if (isSegmented())
+    for (const auto& f : fixes_) {
+      auto r = regionAt(f.x, f.y);
+      if (r) annealer_.fix(r.value(), FixValue::Free);
+    }
+  fixes_.clear();
+}
+
+FixValue Session::fixedValue(int region) const {
+  return isSegmented() ? annealer_.fixed(region) : FixValue::Free;
+}
+
+Progress Session::step(int64_t budgetVisits) {
+  if (!isSegmented()) return Progress();
+  return annealer_.step(budgetVisits);
+}
+
+Progress Session::progress() const { return isSegmented() ? annealer_.progress() : Progress(); }
+
+Status Session::restart(uint64_t seed) {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  WT_RETURN_IF_ERROR(params_.set("seed", double(seed)));
+  return annealer_.restart(seed);
+}
+
+Status Session::restoreBest(const Assignment& a) {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  return annealer_.restoreBest(a);
+}
+
+namespace {
+void prepare(ImageRGBA8& out, int w, int h) {
+  out.width = w;
+  out.height = h;
+  out.pixels.resize(size_t(w) * size_t(h) * 4);
+}
+}  // namespace
+
+Result<Picture> Session::picture() const {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  std::vector<int8_t> fixedMask(size_t(graph_.numRegions));
+  for (int i = 0; i < graph_.numRegions; ++i) fixedMask[size_t(i)] = int8_t(annealer_.fixed(i));
+  return postProcess(labels_, graph_, annealer_.best(), fixedMask, params_);
+}
+
+void Session::renderResult(ImageRGBA8& out) const {
+  if (!isSegmented()) return;
+  prepare(out, labels_.width, labels_.height);
+  auto pic = picture();
+  Bitmap raster;
+  if (pic) {
+    raster = pic.value().bitmap;
+    drawStrokes(raster, pic.value().lines, pic.value().lineWidth, 1.0);
+  } else {  // post-processing options out of range: show the plain assignment
+    raster.width = labels_.width;
+    raster.height = labels_.height;
+    raster.bits.resize(labels_.size());
+    for (size_t i = 0; i < labels_.size(); ++i)
+      raster.bits[i] = annealer_.best()[size_t(labels_.labels[i])];
+  }
+  for (size_t i = 0; i < labels_.size(); ++i) {
+    uint8_t v = raster.bits[i] ? 0 : 255;
+    uint8_t* p = &out.pixels[4 * i];
+    p[0] = p[1] = p[2] = v;
+    p[3] = 255;
+  }
+}
+
+Result<std::vector<uint8_t>> Session::exportPng() const {
+  auto pic = picture();
+  if (!pic) return pic.status();
+  return picturePng(pic.value());
+}
+
+Result<std::string> Session::exportSvg() const {
+  auto pic = picture();
+  if (!pic) return pic.status();
+  return pictureSvg(pic.value(), params_);
+}
+
+void Session::renderSegments(ImageRGBA8& out) const {
+  if (!isSegmented()) return;
+  out = photo_;
+  const int w = labels_.width, h = labels_.height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      size_t i = size_t(y) * size_t(w) + size_t(x);
+      int32_t l = labels_.labels[i];
+      bool edge = (x + 1 < w && labels_.labels[i + 1] != l) ||
+                  (y + 1 < h && labels_.labels[i + size_t(w)] != l);
+      uint8_t* p = &out.pixels[4 * i];
+      if (edge) {
+        p[0] = 230;
+        p[1] = 20;
+        p[2] = 20;
+      }
+      p[3] = 255;
+    }
+}
+
+void Session::renderMeanColours(ImageRGBA8& out) const {
+  if (!isSegmented()) return;
+  prepare(out, labels_.width, labels_.height);
+  for (size_t i = 0; i < labels_.size(); ++i) {
+    const Rgb8& c = graph_.rgb[size_t(labels_.labels[i])];
+    uint8_t* p = &out.pixels[4 * i];
+    p[0] = c.r;
+    p[1] = c.g;
+    p[2] = c.b;
+    p[3] = 255;
+  }
+}
+
+std::string Session::reportJson() const {
+  JsonWriter w;
+  w.beginObject();
+  w.key("width").value(photo_.width).key("height").value(photo_.height);
+  w.key("regions").value(graph_.numRegions).key("edges").value(int64_t(graph_.edges.size()));
+  if (isSegmented()) {
+    Progress p = annealer_.progress();
+    const EnergyBreakdown& e = p.best;
+    w.key("energy").beginObject().key("total").value(e.total).key("col").value(e.col);
+    w.key("area").value(e.area).key("alike").value(e.alike).key("opp").value(e.opp);
+    w.key("group").value(e.group).endObject();
+    w.key("temperature").value(p.temperature).key("steps").value(p.steps);
+    w.key("visits").value(p.visits).key("done").value(p.done);
+    w.key("assignment").beginArray();
+    for (uint8_t v : annealer_.best()) w.value(int(v));
+    w.endArray();
+  }
+  w.key("fixes").beginArray();
+  for (const auto& f : fixes_)
+    w.beginObject()
+        .key("x")
+        .value(f.x)
+        .key("y")
+        .value(f.y)
+        .key("value")
+        .value(int(f.value))
+        .endObject();
+  w.endArray();
+  w.endObject();
+  return w.str();
+}
+
+}  // namespace wt

@@ -1,0 +1,183 @@
+// svg.cpp - compact SVG writer for traced outlines; see svg.h.
+#include "wholetone/vector/svg.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace wt {
+
+namespace {
+
+// Integer tenths of a pixel, halves rounded up for x and towards the top of
+// the image for y: potrace's convention (it rounds half up with y pointing
+// up), so identical outlines give identical path data.
+inline long long tenth(double v) { return (long long)std::floor(v * 10.0 + 0.5); }
+inline long long tenthY(double v) { return (long long)std::ceil(v * 10.0 - 0.5); }
+
+class PathData {
+ public:
+  explicit PathData(std::string& out) : s_(out) {}
+  void moveTo(long long x, long long y) {
+    if (first_) {
+      cmd('M');
+      num(x);
+      num(y);
+      first_ = false;
+    } else {
+      cmd('m');
+      num(x - cx_);
+      num(y - cy_);
+    }
+    cx_ = sx_ = x;
+    cy_ = sy_ = y;
+  }
+  void curveTo(long long x1, long long y1, long long x2, long long y2, long long x, long long y) {
+    cmd('c');
+    num(x1 - cx_), num(y1 - cy_), num(x2 - cx_), num(y2 - cy_), num(x - cx_), num(y - cy_);
+    cx_ = x, cy_ = y;
+  }
+  void lineTo(long long x, long long y) {
+    cmd('l');
+    num(x - cx_), num(y - cy_);
+    cx_ = x, cy_ = y;
+  }
+  void close() {
+    s_ += 'z';
+    last_ = 'z';
+    needSep_ = false;
+    cx_ = sx_, cy_ = sy_;
+  }
+
+ private:
+  void cmd(char c) {
+    // A repeated command letter may be omitted (after m, an implicit l).
+    if (c == last_ && c != 'm' && c != 'M') return;
+    s_ += c;
+    last_ = c;
+    needSep_ = false;
+  }
+  void num(long long v) {
+    // Hand-rolled integer formatting (snprintf dominated the writer).
+    char buf[24];
+    char* e = buf + sizeof buf;
+    char* p = e;
+    unsigned long long u = v < 0 ? 0ull - (unsigned long long)v : (unsigned long long)v;
+    do {
+      *--p = char('0' + u % 10);
+      u /= 10;
+    } while (u);
+    if (v < 0)
+      *--p = '-';
+    else if (needSep_)
+      *--p = ' ';
+    s_.append(p, size_t(e - p));
+    needSep_ = true;
+  }
+  std::string& s_;
+  char last_ = 0;
+  bool needSep_ = false;
+  bool first_ = true;
+  long long cx_ = 0, cy_ = 0, sx_ = 0, sy_ = 0;
+};
+
+void appendOutline(PathData& pd, const Outline& o) {
+  pd.moveTo(tenth(o.start.x), tenthY(o.start.y));
+  for (const Segment& s : o.segments) {
+    switch (s.kind) {
+      case SegmentKind::Curve:
+        pd.curveTo(tenth(s.c[0].x), tenthY(s.c[0].y), tenth(s.c[1].x), tenthY(s.c[1].y),
+                   tenth(s.c[2].x), tenthY(s.c[2].y));
+        break;
+      case SegmentKind::Corner:
+        pd.lineTo(tenth(s.c[1].x), tenthY(s.c[1].y));
+        pd.lineTo(tenth(s.c[2].x), tenthY(s.c[2].y));
+        break;
+      case SegmentKind::Line: pd.lineTo(tenth(s.c[2].x), tenthY(s.c[2].y)); break;
+    }
+  }
+  if (o.closed) pd.close();
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+SvgOptions svgOptionsFromParams(const ParamSet& params) {
+  SvgOptions o;
+  o.fillRule = params.getChoice("fill-rule") == "nonzero" ? FillRule::NonZero : FillRule::EvenOdd;
+  o.compound = params.getBool("compound-path");
+  o.physicalWidthMm = params.get("physical-width");
+  o.lineWidth = params.get("line-width");
+  return o;
+}
+
+Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
+                             const std::vector<StrokedOutline>& strokes) {
+  if (!(opt.physicalWidthMm >= 0) || !std::isfinite(opt.physicalWidthMm))
+    return invalidArgument("physical-width must be a finite number >= 0");
+  if (!(opt.lineWidth > 0) || !std::isfinite(opt.lineWidth))
+    return invalidArgument("line-width must be a finite number > 0");
+  const int n = int(tr.paths.size());
+  std::vector<std::vector<int>> holes(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const TracedPath& p = tr.paths[size_t(i)];
+    if (!p.hole) continue;
+    if (p.parent < 0 || p.parent >= n || tr.paths[size_t(p.parent)].hole)
+      return invalidArgument("svg: hole path " + std::to_string(i) + " has an invalid parent " +
+                             std::to_string(p.parent));
+    holes[size_t(p.parent)].push_back(i);
+  }
+  std::string s;
+  s.reserve(size_t(tr.segmentCount()) * 24 + 512);
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"";
+  if (opt.physicalWidthMm > 0 && tr.width > 0) {
+    double h = opt.physicalWidthMm * tr.height / tr.width;
+    s += " width=\"" + fmt(opt.physicalWidthMm) + "mm\" height=\"" + fmt(h) + "mm\"";
+  } else {
+    s += " width=\"" + std::to_string(tr.width) + "\" height=\"" + std::to_string(tr.height) + "\"";
+  }
+  s += " viewBox=\"0 0 " + std::to_string(tr.width) + " " + std::to_string(tr.height) + "\">\n";
+  if (opt.whiteBackground)
+    s += "<rect width=\"" + std::to_string(tr.width) + "\" height=\"" + std::to_string(tr.height) +
+         "\" fill=\"#fff\"/>\n";
+  s += "<g transform=\"scale(.1)\" fill=\"#000\"";
+  if (opt.fillRule == FillRule::EvenOdd) s += " fill-rule=\"evenodd\"";
+  s += ">\n";
+  if (opt.compound) {
+    s += "<path d=\"";
+    PathData pd(s);
+    for (const auto& p : tr.paths) appendOutline(pd, p.outline);
+    s += "\"/>\n";
+  } else {
+    for (int i = 0; i < n; ++i) {
+      if (tr.paths[size_t(i)].hole) continue;
+      s += "<path d=\"";
+      PathData pd(s);
+      appendOutline(pd, tr.paths[size_t(i)].outline);
+      for (int h : holes[size_t(i)]) appendOutline(pd, tr.paths[size_t(h)].outline);
+      s += "\"/>\n";
+    }
+  }
+  s += "</g>\n";
+  for (int colour = 0; colour < 2; ++colour) {
+    bool any = false;
+    for (const auto& st : strokes) any = any || (st.white == (colour == 1));
+    if (!any) continue;
+    s += "<g transform=\"scale(.1)\" fill=\"none\" stroke=\"";
+    s += colour == 1 ? "#fff" : "#000";
+    s += "\" stroke-width=\"" + fmt(opt.lineWidth * 10) +
+         "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n<path d=\"";
+    PathData pd(s);
+    for (const auto& st : strokes)
+      if (st.white == (colour == 1)) appendOutline(pd, st.outline);
+    s += "\"/>\n</g>\n";
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace wt

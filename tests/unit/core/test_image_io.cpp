@@ -1,0 +1,101 @@
+// core/image_io.h: PNG round trips, bad bytes refused with clear messages
+// and no large allocation, and every photo of ../shared/data decodes.
+#include <cstring>
+#include <vector>
+
+#include "test_support.h"
+#include "wholetone/core/image_io.h"
+
+using namespace wt;
+
+namespace {
+std::vector<uint8_t> readFixture(const std::string& name) {
+  auto r = readFileBytes(test::sourceDir() + "/tests/data/" + name);
+  REQUIRE(r.isOk());
+  return r.take();
+}
+}  // namespace
+
+TEST_CASE("PNG encode/decode round trip, 8-bit RGBA and 16-bit grey", "[image]") {
+  ImageRGBA8 img;
+  img.width = 5;
+  img.height = 3;
+  for (int i = 0; i < 15; ++i) {
+    uint8_t px[4] = {uint8_t(i * 10), uint8_t(255 - i), uint8_t(i * i), uint8_t(200 + i)};
+    img.pixels.insert(img.pixels.end(), px, px + 4);
+  }
+  auto png = encodePngRGBA(img);
+  auto back = decodeImage(png.data(), png.size());
+  REQUIRE(back.isOk());
+  CHECK(back.value().pixels == img.pixels);
+  CHECK(encodePngRGBA(img) == png);  // deterministic bytes
+
+  std::vector<uint16_t> labels = {0, 1, 2, 300, 65535, 7, 7, 7, 40000, 0, 1, 2};
+  auto png16 = encodePngGray16(4, 3, labels);
+  auto ints = decodeIntImage(png16.data(), png16.size());
+  REQUIRE(ints.isOk());
+  REQUIRE(ints.value().values.size() == labels.size());
+  for (size_t i = 0; i < labels.size(); ++i) CHECK(ints.value().values[i] == labels[i]);
+  auto info = probeImage(png16.data(), png16.size());
+  REQUIRE(info.isOk());
+  CHECK(info.value().is16Bit);
+}
+
+TEST_CASE("bad image bytes give clear errors and no large allocation", "[image][bad]") {
+  auto zero = decodeImage(nullptr, 0);
+  CHECK(zero.status().code() == StatusCode::BadData);
+  CHECK(zero.status().message().find("empty") != std::string::npos);
+
+  const char text[] = "hello, this is not an image\n";
+  auto t = decodeImage(reinterpret_cast<const uint8_t*>(text), sizeof text - 1);
+  CHECK(t.status().code() == StatusCode::BadData);
+
+  auto trPng = readFixture("bad/truncated.png");
+  auto a = decodeImage(trPng.data(), trPng.size());
+  CHECK_FALSE(a.isOk());
+  CHECK(a.status().message().find("truncated or corrupt png") != std::string::npos);
+
+  auto trJpg = readFixture("bad/truncated.jpg");
+  auto b = decodeImage(trJpg.data(), trJpg.size());
+  CHECK_FALSE(b.isOk());
+
+  auto huge = readFixture("bad/huge-header.png");
+  auto h = decodeImage(huge.data(), huge.size());
+  CHECK(h.status().code() == StatusCode::TooLarge);
+  CHECK(h.status().message().find("100000x100000") != std::string::npos);
+
+  DecodeLimits small;
+  small.maxPixels = 100;
+  auto ok = readFixture("small.png");
+  CHECK(decodeImage(ok.data(), ok.size(), small).status().code() == StatusCode::TooLarge);
+  CHECK(decodeImage(ok.data(), ok.size()).isOk());
+
+  CHECK(loadImageFile("/no/such/file.png").status().code() == StatusCode::NotFound);
+  CHECK(loadImageFile(test::sourceDir() + "/tests").status().code() == StatusCode::IoError);
+}
+
+TEST_CASE("every photo in ../shared/data decodes with the size it claims", "[image][data]") {
+  WT_REQUIRE_SHARED_DATA(dir);
+  struct Photo {
+    const char* name;
+    int w, h;
+  };
+  const Photo photos[] = {{"bsds_3096.jpg", 481, 321},
+                          {"bsds_189080.jpg", 321, 481},
+                          {"skimage_chelsea.png", 451, 300},
+                          {"mate_FreshFlower.jpg", 1600, 1203},
+                          {"imagemagick_rose.png", 70, 46}};
+  for (const auto& p : photos) {
+    auto img = loadImageFile(dir + "/" + p.name);
+    REQUIRE(img.isOk());
+    CHECK(img.value().width == p.w);
+    CHECK(img.value().height == p.h);
+  }
+  auto gt = readFileBytes(dir + "/bsds_3096_gt1.png");
+  REQUIRE(gt.isOk());
+  auto labels = decodeIntImage(gt.value().data(), gt.value().size());
+  REQUIRE(labels.isOk());
+  int maxLabel = 0;
+  for (int v : labels.value().values) maxLabel = std::max(maxLabel, v);
+  CHECK(maxLabel == 3);  // README: 3 regions, labels 1..K
+}
