@@ -44,6 +44,8 @@ add_library(wt_engine STATIC
   src/threshold/morphology.cpp
   src/threshold/edge_lines.cpp
   src/threshold/postprocess.cpp
+  src/threshold/fixes.cpp
+  src/threshold/report.cpp
   src/threshold/session.cpp
   # abstract: overlapping region growth (GI 2020)
   src/abstract/seeds.cpp

@@ -227,6 +227,14 @@ Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& li
   return img;
 }
 
+Result<IntImage> loadIntImageFile(const std::string& path, const DecodeLimits& limits) {
+  auto bytes = readFileBytes(path);
+  if (!bytes) return bytes.status();
+  auto img = decodeIntImage(bytes.value().data(), bytes.value().size(), limits);
+  if (!img) return Status(img.status().code(), path + ": " + img.status().message());
+  return img;
+}
+
 Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {
   auto info = probeImage(data, size);
   if (!info) return info.status();

@@ -20,173 +20,238 @@ using T = ParamType;
 const std::vector<ParamSpec> kParams = {
   // ---- limits ---------------------------------------------------------------
   {"max-pixels", T::Int, 40e6, 1, 400e6, 1e6, "Maximum pixels",
-   "Images with more pixels than this are refused before decoding.", "limits", ""},
+   "Images with more pixels than this are refused before decoding.", "limits", "",
+   ParamApply::Load, "", ""},
   {"max-regions", T::Int, 1e6, 1, 50e6, 1e5, "Maximum regions",
    "Segmentations (after feature splits) with more regions than this are refused; raise a "
-   "region size or downscale.", "limits", ""},
+   "region size or downscale.", "limits", "",
+   ParamApply::Segment, "", ""},
 
   // ---- segmentation (Xu & Kaplan section 2; segmenters of issue 3) ----------
   {"method", T::Enum, 0, 0, 5, 1, "Segmenter",
    "Oversegmentation method that produces the regions.", "segment",
-   "meanshift,fh,slic,slico,quickshift,regiongrowth"},
+   "meanshift,fh,slic,slico,quickshift,regiongrowth",
+   ParamApply::Segment, "", ""},
   // Mean shift (Comaniciu & Meer 2002, EDISON defaults)
   {"hs", T::Int, 7, 1, 100, 1, "Spatial bandwidth",
-   "Mean shift spatial radius hs in pixels.", "meanshift", ""},
+   "Mean shift spatial radius hs in pixels.", "meanshift", "",
+   ParamApply::Segment, "meanshift", ""},
   {"hr", T::Float, 6.5, 0.1, 100, 0.1, "Range bandwidth",
-   "Mean shift colour radius hr in CIELUV units.", "meanshift", ""},
+   "Mean shift colour radius hr in CIELUV units.", "meanshift", "",
+   ParamApply::Segment, "meanshift", ""},
   {"min-region", T::Int, 20, 0, 100000, 1, "Minimum region",
-   "Regions smaller than this many pixels are merged into their most similar neighbour.", "meanshift", ""},
+   "Regions smaller than this many pixels are merged into their most similar neighbour.", "meanshift", "",
+   ParamApply::Segment, "meanshift", ""},
   {"ms-speedup", T::Enum, 2, 0, 2, 1, "Mean shift speed-up",
    "none: every pixel climbs to its own mode (exact); medium: pixels on a converging path inherit its mode (EDISON's medium); high: also pixels close in colour inside each window (EDISON's high).",
-   "meanshift", "none,medium,high"},
+   "meanshift", "none,medium,high",
+   ParamApply::Segment, "meanshift", ""},
   {"ms-colour", T::Enum, 0, 0, 1, 1, "Mean shift colour space",
    "edison: EDISON's L*u*v* of the sRGB code values without linearisation (what hr 6.5 was tuned for); cieluv: true CIELUV of linear sRGB.",
-   "meanshift", "edison,cieluv"},
+   "meanshift", "edison,cieluv",
+   ParamApply::Segment, "meanshift", ""},
   // Felzenszwalb-Huttenlocher 2004
   {"fh-sigma", T::Float, 0.5, 0, 10, 0.1, "Smoothing sigma",
-   "Gaussian smoothing before graph segmentation.", "fh", ""},
+   "Gaussian smoothing before graph segmentation.", "fh", "",
+   ParamApply::Segment, "fh", ""},
   {"fh-k", T::Float, 300, 0, 100000, 10, "Scale k",
-   "Larger k prefers larger regions.", "fh", ""},
+   "Larger k prefers larger regions.", "fh", "",
+   ParamApply::Segment, "fh", ""},
   {"fh-min-size", T::Int, 20, 0, 100000, 1, "Minimum size",
-   "Regions smaller than this are merged with a neighbour.", "fh", ""},
+   "Regions smaller than this are merged with a neighbour.", "fh", "",
+   ParamApply::Segment, "fh", ""},
   // Default 4-connected: it is ~1.7x faster than 8-connected and, after the
   // 4-connected relabelling every segmenter needs, has the better boundary
   // recall on the BSDS photos (see the issue note's metric table).
   {"fh-graph", T::Enum, 1, 0, 1, 1, "Pixel graph",
    "Grid graph: 8-connected as in the paper, or 4-connected as in OpenCV's ximgproc.", "fh",
-   "8-connected,4-connected"},
+   "8-connected,4-connected",
+   ParamApply::Segment, "fh", ""},
   // SLIC / SLICO (Achanta et al. 2012)
   {"slic-region-size", T::Int, 10, 2, 1000, 1, "Region size",
-   "Approximate superpixel side length in pixels.", "slic", ""},
+   "Approximate superpixel side length in pixels.", "slic", "",
+   ParamApply::Segment, "slic,slico", ""},
   {"slic-compactness", T::Float, 10, 0.01, 100, 0.5, "Compactness",
    "Weight of spatial distance against colour distance (SLIC's ruler m; SLICO: first iteration only).",
-   "slic", ""},
+   "slic", "",
+   ParamApply::Segment, "slic,slico", ""},
   {"slic-iterations", T::Int, 10, 1, 100, 1, "Iterations",
-   "k-means iterations.", "slic", ""},
+   "k-means iterations.", "slic", "",
+   ParamApply::Segment, "slic,slico", ""},
   {"slic-merge", T::Enum, 0, 0, 1, 1, "Fragment merge",
    "Small disconnected fragments join the largest neighbour (the paper) or the most similar one.",
-   "slic", "largest,similar"},
+   "slic", "largest,similar",
+   ParamApply::Segment, "slic,slico", ""},
   // QuickShift (Vedaldi & Soatto 2008)
   // Defaults as scikit-image's quickshift (kernel_size 5, max_dist 10, ratio 1 on CIELAB).
   {"qs-kernel-size", T::Float, 5, 0.5, 30, 0.5, "Kernel size",
-   "Width sigma of the Gaussian density kernel in pixels.", "quickshift", ""},
+   "Width sigma of the Gaussian density kernel in pixels.", "quickshift", "",
+   ParamApply::Segment, "quickshift", ""},
   {"qs-max-dist", T::Float, 10, 1, 200, 1, "Maximum distance",
-   "Links longer than this (in the joint space) are cut.", "quickshift", ""},
+   "Links longer than this (in the joint space) are cut.", "quickshift", "",
+   ParamApply::Segment, "quickshift", ""},
   {"qs-ratio", T::Float, 1, 0, 1, 0.05, "Colour ratio",
-   "Weight of CIELAB colour against pixel distance (0: space only, 1: colour weighs fully).", "quickshift", ""},
+   "Weight of CIELAB colour against pixel distance (0: space only, 1: colour weighs fully).", "quickshift", "",
+   ParamApply::Segment, "quickshift", ""},
 
   // ---- overlapping region growth (GI 2020 "Image Abstraction through Overlapping Region Growth")
   {"detail-sigma", T::Float, 2, 0, 50, 0.1, "Detail blur sigma",
-   "Gaussian sigma of the smoothed copy whose difference from L* is the detail layer (section 3.1).", "regiongrowth", ""},
+   "Gaussian sigma of the smoothed copy whose difference from L* is the detail layer (section 3.1).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"detail-threshold", T::Float, 3, 0, 100, 0.1, "Detail threshold",
-   "Detail values beyond +-this (L* units) are high positive/negative and form seed components (section 3.1).", "regiongrowth", ""},
+   "Detail values beyond +-this (L* units) are high positive/negative and form seed components (section 3.1).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"seed-min-size", T::Int, 10, 1, 1000000, 1, "Minimum component size",
-   "Detail components with fewer pixels than this make no seed (paper: 10).", "regiongrowth", ""},
+   "Detail components with fewer pixels than this make no seed (paper: 10).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"hops", T::Int, 10, 1, 255, 1, "Hops h",
-   "Path length h of the halting rule: baseline T at h hops, window of the last h edges (paper: 10).", "regiongrowth", ""},
+   "Path length h of the halting rule: baseline T at h hops, window of the last h edges (paper: 10).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"growth-k", T::Float, 100, 0.001, 1000000, 1, "Termination factor k",
-   "Growth along a path stops when its last h edges cost k times the baseline T or more (paper: 100).", "regiongrowth", ""},
+   "Growth along a path stops when its last h edges cost k times the baseline T or more (paper: 100).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"growth-budget", T::Int, 0, 0, 100000000, 1000, "Region budget (not in paper)",
-   "0 grows every region to completion as the paper does; N > 0 is an approximation: each region stops after its N cheapest pixels (much faster, different result).", "regiongrowth", ""},
+   "0 grows every region to completion as the paper does; N > 0 is an approximation: each region stops after its N cheapest pixels (much faster, different result).", "regiongrowth", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"growth-mode", T::Enum, 0, 0, 2, 1, "Growth mode",
    "All three give the paper's result. fast: regions that provably own no pixel stop early (their sizes become lower bounds; the rdp and fourier styles, which draw every region, always grow them fully); full: every region grown to completion; reference: the straightforward implementation, for checking.",
-   "regiongrowth", "fast,full,reference"},
+   "regiongrowth", "fast,full,reference",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"rdp-epsilon", T::Float, 4, 0, 100, 0.1, "RDP epsilon",
-   "Ramer-Douglas-Peucker tolerance in pixels for the rdp style (paper: 4).", "regiongrowth", ""},
+   "Ramer-Douglas-Peucker tolerance in pixels for the rdp style (paper: 4).", "regiongrowth", "",
+   ParamApply::Abstraction, "", "rdp"},
   {"fourier-coefficients", T::Int, 7, 2, 1000, 1, "Fourier coefficients",
-   "Lowest-frequency Fourier shape descriptors kept by the fourier style (paper: 7).", "regiongrowth", ""},
+   "Lowest-frequency Fourier shape descriptors kept by the fourier style (paper: 7).", "regiongrowth", "",
+   ParamApply::Abstraction, "", "fourier"},
   {"palette-k", T::Int, 6, 1, 256, 1, "Palette size k",
-   "Number of k-means colours taken from the reference image for the palette style.", "regiongrowth", ""},
+   "Number of k-means colours taken from the reference image for the palette style.", "regiongrowth", "",
+   ParamApply::Abstraction, "", "palette"},
   {"background-sigma", T::Float, 3, 0, 50, 0.1, "Background blur sigma",
-   "Gaussian sigma of the smoothed photo under the rdp and fourier shapes.", "regiongrowth", ""},
+   "Gaussian sigma of the smoothed photo under the rdp and fourier shapes.", "regiongrowth", "",
+   ParamApply::Abstraction, "", "rdp,fourier"},
   {"bw-level", T::Float, 50, 0, 100, 1, "Black/white level",
-   "Regions whose modal colour has L* below this become black in the bw style.", "regiongrowth", ""},
+   "Regions whose modal colour has L* below this become black in the bw style.", "regiongrowth", "",
+   ParamApply::Abstraction, "", "bw"},
   {"style", T::Enum, 0, 0, 4, 1, "Abstraction style",
    "modal colours, RDP-simplified or Fourier-smoothed boundaries, per-region black and white, or a reference palette.",
-   "regiongrowth", "modal,rdp,fourier,bw,palette"},
+   "regiongrowth", "modal,rdp,fourier,bw,palette",
+   ParamApply::Abstraction, "", "modal,rdp,fourier,bw,palette"},
 
   // ---- threads (native CLI only; not shown in the web page, whose wasm is
   // single-threaded) -------------------------------------------------------------
   {"growth-threads", T::Int, 1, 1, 64, 1, "Growth threads",
    "Overlapping region growth splits its regions into this many independent lanes, grown on as "
    "many threads (the native CLI; wasm runs them one after another). The picture is the same for "
-   "every value; only the work counters of the report change.", "threads", ""},
+   "every value; only the work counters of the report change.", "threads", "",
+   ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
 
   // ---- artistic thresholding energy (Xu & Kaplan section 3) ------------------
   {"w-col", T::Float, 1, 0, 10, 0.05, "Colour weight",
-   "Weight of C_col: match each region's luminance.", "energy", ""},
+   "Weight of C_col: match each region's luminance.", "energy", "",
+   ParamApply::Live, "", ""},
   {"w-area", T::Float, 0, 0, 10, 0.05, "Area weight",
-   "Weight of C_area: match the target black area.", "energy", ""},
+   "Weight of C_area: match the target black area.", "energy", "",
+   ParamApply::Live, "", ""},
   {"target-area", T::Float, 0.5, 0, 1, 0.01, "Target black area",
-   "Fraction of the image that C_area wants black.", "energy", ""},
+   "Fraction of the image that C_area wants black.", "energy", "",
+   ParamApply::Live, "", ""},
   {"w-alike", T::Float, 1, 0, 10, 0.05, "Contrast weight (alike)",
-   "Weight of C_alike: penalise equal colours across contrasting boundaries.", "energy", ""},
+   "Weight of C_alike: penalise equal colours across contrasting boundaries.", "energy", "",
+   ParamApply::Live, "", ""},
   {"w-opp", T::Float, 1, 0, 10, 0.05, "Similarity weight (opposite)",
-   "Weight of C_opp: penalise opposite colours across similar boundaries.", "energy", ""},
+   "Weight of C_opp: penalise opposite colours across similar boundaries.", "energy", "",
+   ParamApply::Live, "", ""},
   {"w-group", T::Float, 0, 0, 10, 0.05, "Feature homogeneity weight",
-   "Weight of C_group: one colour per high-level feature.", "energy", ""},
+   "Weight of C_group: one colour per high-level feature.", "energy", "",
+   ParamApply::Live, "", ""},
   {"exponent", T::Float, 0.2, 0.01, 1, 0.01, "Contrast exponent",
-   "Exponent applied to colour differences in C_alike and C_opp (paper: 1/5).", "energy", ""},
+   "Exponent applied to colour differences in C_alike and C_opp (paper: 1/5).", "energy", "",
+   ParamApply::Live, "", ""},
   {"p", T::Float, 2, 1, 100, 0.1, "Feature penalty",
-   "p_ij for boundaries between different high-level features (>= 1).", "energy", ""},
+   "p_ij for boundaries between different high-level features (>= 1).", "energy", "",
+   ParamApply::Live, "", ""},
 
   // ---- optimiser (Xu & Kaplan sections 4 and 6) ------------------------------
   {"subgraph", T::Int, 4, 1, 8, 1, "Subgraph size",
-   "Regions optimised together in each move (2^k colourings in Gray-code order).", "anneal", ""},
+   "Regions optimised together in each move (2^k colourings in Gray-code order).", "anneal", "",
+   ParamApply::Live, "", ""},
   {"seed", T::Int, 1, 0, 2147483647, 1, "Seed",
-   "Random seed: same seed, same result.", "anneal", ""},
+   "Random seed: same seed, same result.", "anneal", "",
+   ParamApply::Restart, "", ""},
   {"algorithm", T::Enum, 0, 0, 1, 1, "Optimiser",
    "default: the paper's annealer in calibrated units plus a zero-temperature polish with area swaps; paper: the plain paper algorithm.",
-   "anneal", "default,paper"},
+   "anneal", "default,paper",
+   ParamApply::Restart, "", ""},
   {"initial-temperature", T::Float, 100, 0.001, 1e6, 1, "Initial temperature",
-   "Annealing starts at this temperature (paper: 100).", "anneal", ""},
+   "Annealing starts at this temperature (paper: 100).", "anneal", "",
+   ParamApply::Restart, "", ""},
   {"cooling", T::Float, 0.99, 0.5, 0.99999, 0.001, "Cooling factor",
-   "Temperature factor after each sweep over all regions (paper: 0.99).", "anneal", ""},
+   "Temperature factor after each sweep over all regions (paper: 0.99).", "anneal", "",
+   ParamApply::Live, "", ""},
   {"patience", T::Int, 200, 1, 100000, 1, "Patience",
-   "Stop when the best assignment has survived this many temperature changes (paper: 200).", "anneal", ""},
+   "Stop when the best assignment has survived this many temperature changes (paper: 200).", "anneal", "",
+   ParamApply::Live, "", ""},
   {"random-proposal", T::Float, 0.05, 0, 1, 0.01, "Random proposals",
-   "Probability of proposing a random colouring of the subgraph instead of its best one.", "anneal", ""},
+   "Probability of proposing a random colouring of the subgraph instead of its best one.", "anneal", "",
+   ParamApply::Live, "", ""},
   {"reheat", T::Float, 5, 0, 1000, 0.5, "Reheat",
-   "Temperature added when weights, target, subgraph size or fixes change during a run.", "anneal", ""},
+   "Temperature added when weights, target, subgraph size or fixes change during a run.", "anneal", "",
+   ParamApply::Live, "", ""},
   {"temperature-unit", T::Enum, 0, 0, 2, 1, "Temperature unit",
    "typical: T=100 is one typical single-region energy change; regions: energy x regions; energy: raw.",
-   "anneal", "typical,regions,energy"},
+   "anneal", "typical,regions,energy",
+   ParamApply::Live, "", ""},
   {"restarts", T::Int, 3, 0, 1000, 1, "Restarts",
-   "Default algorithm with w-area > 0: extra independent runs from derived seeds; the best is kept.", "anneal", ""},
+   "Default algorithm with w-area > 0: extra independent runs from derived seeds; the best is kept.", "anneal", "",
+   ParamApply::Live, "", ""},
   {"max-visits", T::Int, 10000000, 0, 2000000000, 100000, "Work bound",
    "Default algorithm: at most this many region visits per run (0: no bound). When regions x the schedule's nominal sweeps (1,117 at cooling 0.99, patience 200) exceed three quarters of it, cooling and patience are compressed so the run still goes hot to cold within the bound; graphs up to ~6,700 regions are unaffected.",
-   "anneal", ""},
+   "anneal", "",
+   ParamApply::Live, "", ""},
 
   // ---- post-processing (Xu & Kaplan section 5) --------------------------------
   {"open", T::Int, 0, 0, 20, 1, "OPEN iterations",
-   "Graph morphology OPEN: removes small black pockets.", "post", ""},
+   "Graph morphology OPEN: removes small black pockets.", "post", "",
+   ParamApply::Picture, "", ""},
   {"close", T::Int, 0, 0, 20, 1, "CLOSE iterations",
-   "Graph morphology CLOSE: fills small white holes.", "post", ""},
+   "Graph morphology CLOSE: fills small white holes.", "post", "",
+   ParamApply::Picture, "", ""},
   {"area-threshold", T::Float, 0, 0, 1000000, 1, "Area threshold",
-   "Neighbours smaller than this many pixels do not take part in OPEN/CLOSE.", "post", ""},
+   "Neighbours smaller than this many pixels do not take part in OPEN/CLOSE.", "post", "",
+   ParamApply::Picture, "", ""},
   {"edge-threshold", T::Float, 1, 0, 1, 0.01, "Edge threshold",
-   "Neighbours whose colour distance exceeds this do not take part in OPEN/CLOSE.", "post", ""},
+   "Neighbours whose colour distance exceeds this do not take part in OPEN/CLOSE.", "post", "",
+   ParamApply::Picture, "", ""},
   {"edge-lines", T::Float, 1, 0, 1, 0.01, "Edge line threshold",
-   "Draw a line between same-coloured neighbours whose colour distance exceeds this (1: none).", "post", ""},
+   "Draw a line between same-coloured neighbours whose colour distance exceeds this (1: none).", "post", "",
+   ParamApply::Picture, "", ""},
   {"line-width", T::Float, 1.5, 0.25, 20, 0.25, "Line width",
-   "Width of edge lines in pixels.", "post", ""},
+   "Width of edge lines in pixels.", "post", "",
+   ParamApply::Picture, "", ""},
 
   // ---- vectorisation (Selinger 2003) ------------------------------------------
   {"turdsize", T::Int, 2, 0, 100000, 1, "Speckle size",
-   "Paths enclosing this many pixels or fewer are dropped (potrace's turdsize).", "trace", ""},
+   "Paths enclosing this many pixels or fewer are dropped (potrace's turdsize).", "trace", "",
+   ParamApply::Picture, "", ""},
   {"alphamax", T::Float, 1, 0, 1.3334, 0.05, "Corner threshold",
-   "Smoothness: 0 gives a polygon, 1.3334 no corners (potrace's alphamax).", "trace", ""},
+   "Smoothness: 0 gives a polygon, 1.3334 no corners (potrace's alphamax).", "trace", "",
+   ParamApply::Picture, "", ""},
   {"opttolerance", T::Float, 0.2, 0, 5, 0.05, "Curve tolerance",
-   "Curve optimisation tolerance (potrace's opttolerance; 0 disables).", "trace", ""},
+   "Curve optimisation tolerance (potrace's opttolerance; 0 disables).", "trace", "",
+   ParamApply::Picture, "", ""},
   {"fill-rule", T::Enum, 0, 0, 1, 1, "Fill rule",
-   "SVG fill rule of the traced paths.", "trace", "evenodd,nonzero"},
+   "SVG fill rule of the traced paths.", "trace", "evenodd,nonzero",
+   ParamApply::Picture, "", ""},
   {"turn-policy", T::Enum, 0, 0, 3, 1, "Turn policy",
    "Which colour joins at a diagonal pixel pair (potrace's turnpolicy).", "trace",
-   "minority,majority,black,white"},
+   "minority,majority,black,white",
+   ParamApply::Picture, "", ""},
   {"compound-path", T::Bool, 0, 0, 1, 1, "One compound path",
-   "Write all fills as one SVG path instead of one path per shape.", "trace", ""},
+   "Write all fills as one SVG path instead of one path per shape.", "trace", "",
+   ParamApply::Picture, "", ""},
   {"physical-width", T::Float, 0, 0, 10000, 1, "Width (mm)",
-   "Physical SVG width in millimetres (0: size in pixels); height keeps the aspect.", "trace", ""},
+   "Physical SVG width in millimetres (0: size in pixels); height keeps the aspect.", "trace", "",
+   ParamApply::Picture, "", ""},
 };
 // clang-format on
 
@@ -236,10 +301,11 @@ const ParamSpec* findParam(const std::string& name) {
   return nullptr;
 }
 
-std::vector<std::string> enumChoices(const ParamSpec& spec) {
+namespace {
+std::vector<std::string> splitList(const char* list) {
   std::vector<std::string> out;
   std::string cur;
-  for (const char* c = spec.choices; *c; ++c) {
+  for (const char* c = list; *c; ++c) {
     if (*c == ',') {
       out.push_back(cur);
       cur.clear();
@@ -249,6 +315,23 @@ std::vector<std::string> enumChoices(const ParamSpec& spec) {
   }
   if (!cur.empty()) out.push_back(cur);
   return out;
+}
+}  // namespace
+
+std::vector<std::string> enumChoices(const ParamSpec& spec) { return splitList(spec.choices); }
+std::vector<std::string> paramMethods(const ParamSpec& spec) { return splitList(spec.methods); }
+std::vector<std::string> paramStyles(const ParamSpec& spec) { return splitList(spec.styles); }
+
+const char* paramApplyName(ParamApply a) {
+  switch (a) {
+    case ParamApply::Load: return "load";
+    case ParamApply::Segment: return "segment";
+    case ParamApply::Restart: return "restart";
+    case ParamApply::Live: return "live";
+    case ParamApply::Picture: return "picture";
+    case ParamApply::Abstraction: return "abstraction";
+  }
+  return "?";
 }
 
 const char* paramTypeName(ParamType t) {
@@ -328,14 +411,26 @@ const Preset* findPreset(const std::string& name) {
   return nullptr;
 }
 
+std::vector<std::pair<std::string, double>> presetValues(const Preset& preset) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& s : kParams) {
+    bool named = false;
+    for (const auto& kv : preset.values)
+      if (std::strcmp(kv.first, s.name) == 0) {
+        out.emplace_back(s.name, kv.second);
+        named = true;
+      }
+    if (!named && (std::strcmp(s.group, "energy") == 0 || std::strcmp(s.group, "post") == 0))
+      out.emplace_back(s.name, s.def);
+  }
+  return out;
+}
+
 Status applyPreset(const std::string& name, ParamSet& params) {
   const Preset* p = findPreset(name);
   if (!p) return invalidArgument("unknown preset '" + name + "'");
   ParamSet next = params;
-  for (const auto& s : kParams)
-    if (std::strcmp(s.group, "energy") == 0 || std::strcmp(s.group, "post") == 0)
-      WT_RETURN_IF_ERROR(next.set(s.name, s.def));
-  for (const auto& kv : p->values) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
+  for (const auto& kv : presetValues(*p)) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
   params = next;
   return Status::ok();
 }
@@ -354,13 +449,19 @@ std::string paramSpecsJson() {
       for (auto& c : enumChoices(s)) w.value(c);
       w.endArray();
     }
+    w.key("apply").value(paramApplyName(s.apply));
+    w.key("methods").beginArray();
+    for (auto& m : paramMethods(s)) w.value(m);
+    w.endArray().key("styles").beginArray();
+    for (auto& st : paramStyles(s)) w.value(st);
+    w.endArray();
     w.endObject();
   }
   w.endArray().key("presets").beginArray();
   for (const auto& p : kPresets) {
     w.beginObject().key("name").value(p.name).key("description").value(p.description);
-    w.key("values").beginObject();
-    for (const auto& kv : p.values) w.key(kv.first).value(kv.second);
+    w.key("values").beginObject();  // everything the preset sets, resets included
+    for (const auto& kv : presetValues(p)) w.key(kv.first).value(kv.second);
     w.endObject().endObject();
   }
   w.endArray().endObject();

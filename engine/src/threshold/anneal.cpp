@@ -944,11 +944,19 @@ Status Annealer::setTargetArea(double t) {
   return Status::ok();
 }
 
-Status Annealer::setSubgraphSize(int k) {
+Status Annealer::setLiveOptions(const AnnealOptions& o) {
   if (!g_) return invalidArgument("annealer: not initialised");
-  if (k < 1 || k > 8)
-    return invalidArgument("subgraph = " + std::to_string(k) + " is outside 1..8");
-  opt_.subgraph = k;
+  WT_RETURN_IF_ERROR(validateAnnealOptions(o));
+  opt_.subgraph = o.subgraph;
+  opt_.cooling = o.cooling;
+  opt_.patience = o.patience;
+  opt_.randomProposal = o.randomProposal;
+  opt_.reheat = o.reheat;
+  opt_.unit = o.unit;
+  opt_.restarts = o.restarts;
+  opt_.maxVisits = o.maxVisits;
+  computeScale();
+  planSchedule();  // the current run's cooling, patience and work bound
   reheat();
   return Status::ok();
 }

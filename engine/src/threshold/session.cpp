@@ -1,12 +1,12 @@
 // session.cpp - the pipeline facade. See session.h.
 #include "wholetone/threshold/session.h"
 
-#include <chrono>
 #include <cstring>
 
 #include "wholetone/core/image_io.h"
-#include "wholetone/core/json.h"
+#include "wholetone/core/stopwatch.h"
 #include "wholetone/segment/segment.h"
+#include "wholetone/threshold/report.h"
 #include "wholetone/threshold/energy.h"
 #include "wholetone/vector/raster.h"
 
@@ -18,10 +18,7 @@ Status Session::loadImage(const uint8_t* bytes, size_t size) {
   auto img = decodeImage(bytes, size, limits);
   if (!img) return img.status();
   photo_ = img.take();
-  features_ = IntImage();
-  labels_ = LabelImage();
-  graph_ = RegionGraph();
-  fixes_.clear();
+  dropSegmentation();
   return Status::ok();
 }
 
@@ -42,43 +39,51 @@ Status Session::setImage(const uint8_t* rgba, size_t size, int width, int height
   img.height = height;
   img.pixels.assign(rgba, rgba + size);
   photo_ = std::move(img);
-  features_ = IntImage();
-  labels_ = LabelImage();
-  graph_ = RegionGraph();
-  fixes_.clear();
+  dropSegmentation();
   return Status::ok();
 }
 
-// Applies a set of changed parameters to the running optimisation once per
-// kind (one reheat per call, however many weights changed).
-Status Session::applyLive(const std::vector<std::string>& names) {
+// Everything that belongs to the previous photo.
+void Session::dropSegmentation() {
+  features_ = IntImage();
+  givenLabels_ = IntImage();
+  labels_ = LabelImage();
+  graph_ = RegionGraph();
+  fixes_.clear();
+}
+
+// Applies changed parameters as the registry says (ParamSpec::apply): live
+// ones to the running optimisation, once per kind (one reheat per kind,
+// however many weights changed); restart ones, and the exponent and p
+// (they change every edge's cost), start a fresh run; the others wait for
+// the next segment() or photo, or only change the picture.
+Status Session::applyChanges(const std::vector<std::string>& names) {
   if (!isSegmented()) return Status::ok();
-  bool weights = false, target = false, costs = false, subgraph = false;
+  bool weights = false, target = false, options = false, fresh = false;
   for (const auto& name : names) {
     const ParamSpec* s = findParam(name);
     if (!s) continue;
-    if (name == "target-area")
+    if (s->apply == ParamApply::Restart || name == "exponent" || name == "p")
+      fresh = true;
+    else if (s->apply != ParamApply::Live)
+      continue;
+    else if (name == "target-area")
       target = true;
-    else if (name == "exponent" || name == "p")
-      costs = true;
     else if (std::strcmp(s->group, "energy") == 0)
       weights = true;
-    else if (name == "subgraph")
-      subgraph = true;
+    else
+      options = true;
   }
+  if (fresh) return startOptimisation();
   auto e = energyParamsFrom(params_);
   if (!e) return e.status();
-  if (costs) {
-    // The exponent and p change every edge's cost: a fresh optimisation
-    // starts on the new energy (fixes re-applied).
-    auto o = annealOptionsFrom(params_);
-    if (!o) return o.status();
-    WT_RETURN_IF_ERROR(annealer_.init(graph_, e.value(), o.value()));
-    return reapplyFixes();
-  }
   if (weights) WT_RETURN_IF_ERROR(annealer_.setWeights(e.value().weights));
   if (target) WT_RETURN_IF_ERROR(annealer_.setTargetArea(e.value().targetArea));
-  if (subgraph) WT_RETURN_IF_ERROR(annealer_.setSubgraphSize(int(params_.get("subgraph"))));
+  if (options) {
+    auto o = annealOptionsFrom(params_);
+    if (!o) return o.status();
+    WT_RETURN_IF_ERROR(annealer_.setLiveOptions(o.value()));
+  }
   return Status::ok();
 }
 
@@ -97,7 +102,7 @@ Status Session::setParams(const std::vector<std::pair<std::string, double>>& val
   params_ = next;
   std::vector<std::string> names;
   for (const auto& kv : values) names.push_back(kv.first);
-  Status s = applyLive(names);
+  Status s = applyChanges(names);
   if (!s) params_ = prev;
   return s;
 }
@@ -132,32 +137,81 @@ Status Session::setFeatures(const IntImage& f) {
 
 void Session::clearFeatures() { features_ = IntImage(); }
 
+Status Session::useLabels(const IntImage& l) {
+  if (!hasImage()) return invalidArgument("load a photo before its label map");
+  if (l.width != photo_.width || l.height != photo_.height)
+    return invalidArgument("label map is " + std::to_string(l.width) + "x" +
+                           std::to_string(l.height) + " but the image is " +
+                           std::to_string(photo_.width) + "x" + std::to_string(photo_.height));
+  if (l.values.size() != size_t(l.width) * size_t(l.height))
+    return invalidArgument("label map has the wrong number of values");
+  for (int32_t v : l.values)
+    if (v < 0) return invalidArgument("negative label id");
+  givenLabels_ = l;
+  return Status::ok();
+}
+
+void Session::clearLabels() { givenLabels_ = IntImage(); }
+
+std::string Session::segmenterName() const {
+  return hasGivenLabels() ? "labels" : params_.getChoice("method");
+}
+
 Status Session::segment() {
   if (!hasImage()) return invalidArgument("no photo loaded");
-  auto t0 = std::chrono::steady_clock::now();
-  auto seg = wt::segment(photo_, params_);
-  if (!seg) return seg.status();
-  LabelImage labels = seg.take();
+  SegmentTimings t;
+  Stopwatch clock;
+  LabelImage labels;
+  if (hasGivenLabels()) {
+    labels.width = givenLabels_.width;
+    labels.height = givenLabels_.height;
+    labels.labels = givenLabels_.values;
+    int32_t mx = -1;
+    for (int32_t v : labels.labels) mx = v > mx ? v : mx;
+    labels.numRegions = mx + 1;
+    relabelConnected(labels);
+    WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params_, "the label map"));
+  } else {
+    auto seg = wt::segment(photo_, params_);
+    if (!seg) return seg.status();
+    labels = seg.take();
+  }
+  t.segment = clock.lap();
   if (hasFeatures()) {
     auto split = splitByFeatures(labels, features_);
     if (!split) return split.status();
     labels = split.take();
-    WT_RETURN_IF_ERROR(
-        checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
+    WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
   }
   auto graph = buildRegionGraph(labels, photo_, hasFeatures() ? &features_ : nullptr);
   if (!graph) return graph.status();
+  WT_RETURN_IF_ERROR(energyParamsFrom(params_).status());
+  WT_RETURN_IF_ERROR(annealOptionsFrom(params_).status());
+  // Commit only when everything succeeded.
+  labels_ = std::move(labels);
+  graph_ = graph.take();
+  WT_RETURN_IF_ERROR(startOptimisation());
+  t.graph = clock.lap();
+  timings_ = t;
+  return Status::ok();
+}
+
+// A fresh run on the current graph with the current parameters; the fixes
+// are part of the problem from the start: pinned first, then the run begins
+// anew (so pinning leaves no reheat behind).
+Status Session::startOptimisation() {
   auto e = energyParamsFrom(params_);
   if (!e) return e.status();
   auto o = annealOptionsFrom(params_);
   if (!o) return o.status();
-  // Commit only when everything succeeded.
-  labels_ = std::move(labels);
-  graph_ = graph.take();
   WT_RETURN_IF_ERROR(annealer_.init(graph_, e.value(), o.value()));
-  segmentMs_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  return reapplyFixes();
+  for (const auto& f : fixes_) {
+    auto r = regionAt(f.x, f.y);
+    if (!r) return r.status();
+    WT_RETURN_IF_ERROR(annealer_.fix(r.value(), f.value));
+  }
+  if (!fixes_.empty()) WT_RETURN_IF_ERROR(annealer_.restart(o.value().seed));
+  return Status::ok();
 }
 
 Status Session::requireSegmented() const {
@@ -171,15 +225,6 @@ Result<int> Session::regionAt(int x, int y) const {
                            ") is outside the " + std::to_string(labels_.width) + "x" +
                            std::to_string(labels_.height) + " photo");
   return int(labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)]);
-}
-
-Status Session::reapplyFixes() {
-  for (const auto& f : fixes_) {
-    auto r = regionAt(f.x, f.y);
-    if (!r) return r.status();
-    WT_RETURN_IF_ERROR(annealer_.fix(r.value(), f.value));
-  }
-  return Status::ok();
 }
 
 Result<int> Session::fixAt(int x, int y, FixValue v) {
@@ -211,6 +256,53 @@ Status Session::fixRegion(int region, FixValue v) {
         return r.status();
       }
   return Status(StatusCode::Internal, "region " + std::to_string(region) + " has no pixel");
+}
+
+Status Session::setFixes(const std::vector<FixRequest>& list, const std::string& source) {
+  WT_RETURN_IF_ERROR(requireSegmented());
+  std::vector<FixPoint> points;
+  std::vector<int> regions;  // one fix point per region: a later entry replaces an earlier one
+  for (size_t k = 0; k < list.size(); ++k) {
+    const FixRequest& f = list[k];
+    const std::string where = source + ": fix " + std::to_string(k);
+    FixPoint p;
+    p.value = f.value;
+    int region = f.region;
+    if (region >= 0) {
+      if (region >= graph_.numRegions)
+        return invalidArgument(where + ": region " + std::to_string(region) + " is outside 0.." +
+                               std::to_string(graph_.numRegions - 1));
+      const BBox& bb = graph_.bbox[size_t(region)];  // its first pixel in raster order stands for it
+      bool found = false;
+      for (int y = bb.y0; y < bb.y1 && !found; ++y)
+        for (int x = bb.x0; x < bb.x1 && !found; ++x)
+          if (labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)] == region) {
+            p.x = x;
+            p.y = y;
+            found = true;
+          }
+    } else {
+      if (f.x < 0 || f.y < 0 || f.x >= labels_.width || f.y >= labels_.height)
+        return invalidArgument(where + ": pixel (" + std::to_string(f.x) + ", " +
+                               std::to_string(f.y) + ") is outside the " +
+                               std::to_string(labels_.width) + "x" +
+                               std::to_string(labels_.height) + " image");
+      p.x = f.x;
+      p.y = f.y;
+      region = labels_.labels[size_t(p.y) * size_t(labels_.width) + size_t(p.x)];
+    }
+    for (size_t i = 0; i < regions.size(); ++i)
+      if (regions[i] == region) {
+        regions.erase(regions.begin() + long(i));
+        points.erase(points.begin() + long(i));
+        break;
+      }
+    if (p.value == FixValue::Free) continue;
+    regions.push_back(region);
+    points.push_back(p);
+  }
+  fixes_ = std::move(points);  // checked above: the fresh run cannot refuse them
+  return startOptimisation();
 }
 
 void Session::clearFixes() {
@@ -327,36 +419,6 @@ void Session::renderMeanColours(ImageRGBA8& out) const {
   }
 }
 
-std::string Session::reportJson() const {
-  JsonWriter w;
-  w.beginObject();
-  w.key("width").value(photo_.width).key("height").value(photo_.height);
-  w.key("regions").value(graph_.numRegions).key("edges").value(int64_t(graph_.edges.size()));
-  if (isSegmented()) {
-    Progress p = annealer_.progress();
-    const EnergyBreakdown& e = p.best;
-    w.key("energy").beginObject().key("total").value(e.total).key("col").value(e.col);
-    w.key("area").value(e.area).key("alike").value(e.alike).key("opp").value(e.opp);
-    w.key("group").value(e.group).endObject();
-    w.key("temperature").value(p.temperature).key("steps").value(p.steps);
-    w.key("visits").value(p.visits).key("done").value(p.done);
-    w.key("assignment").beginArray();
-    for (uint8_t v : annealer_.best()) w.value(int(v));
-    w.endArray();
-  }
-  w.key("fixes").beginArray();
-  for (const auto& f : fixes_)
-    w.beginObject()
-        .key("x")
-        .value(f.x)
-        .key("y")
-        .value(f.y)
-        .key("value")
-        .value(int(f.value))
-        .endObject();
-  w.endArray();
-  w.endObject();
-  return w.str();
-}
+std::string Session::reportJson() const { return thresholdReportJson(*this); }
 
 }  // namespace wt

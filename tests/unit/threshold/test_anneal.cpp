@@ -213,7 +213,7 @@ TEST_CASE("annealer: a region can take the colour opposite to its luminance", "[
   CHECK(a.best()[1] == 0);  // colour only: white
 }
 
-TEST_CASE("annealer: live control - weights, target, subgraph, fixes, restart", "[anneal]") {
+TEST_CASE("annealer: live control - weights, target, options, fixes, restart", "[anneal]") {
   RegionGraph g = test::randomGraph(60, 40, 90, 55);
   EnergyParams p;
   Annealer a;
@@ -239,7 +239,10 @@ TEST_CASE("annealer: live control - weights, target, subgraph, fixes, restart", 
   REQUIRE(a.setWeights({1, 0, 1, 1, 0}).isOk());
   REQUIRE(a.fix(0, FixValue::Black).isOk());
   REQUIRE(a.fix(1, FixValue::White).isOk());
-  REQUIRE(a.setSubgraphSize(6).isOk());
+  AnnealOptions live = a.options();
+  live.subgraph = 6;
+  REQUIRE(a.setLiveOptions(live).isOk());
+  CHECK(a.options().subgraph == 6);
   pr = a.run();
   CHECK(a.best()[0] == 1);
   CHECK(a.best()[1] == 0);
@@ -253,8 +256,12 @@ TEST_CASE("annealer: live control - weights, target, subgraph, fixes, restart", 
   CHECK_FALSE(bad.isOk());
   CHECK(bad.message().find("region " + std::to_string(g.numRegions)) != std::string::npos);
   CHECK_FALSE(a.fix(-1, FixValue::White).isOk());
-  CHECK_FALSE(a.setSubgraphSize(9).isOk());
-  CHECK_FALSE(a.setSubgraphSize(0).isOk());
+  for (int k : {0, 9}) {
+    AnnealOptions o = a.options();
+    o.subgraph = k;
+    CHECK_FALSE(a.setLiveOptions(o).isOk());
+    CHECK(a.options().subgraph == 6);
+  }
   CHECK_FALSE(a.setWeights({-1, 0, 0, 0, 0}).isOk());
   CHECK_FALSE(a.setTargetArea(1.2).isOk());
   // Restart: deterministic from the new seed; fixes persist.

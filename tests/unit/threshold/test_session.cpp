@@ -131,3 +131,154 @@ TEST_CASE("session: live weight changes take effect mid-run", "[session]") {
   CHECK((black == 0 || black == int(s.best().size())));
   CHECK(s.best() != colourOnly);
 }
+
+namespace {
+// A different valid value for a parameter (its default moved within range).
+double otherValue(const ParamSpec& p) {
+  if (p.type == ParamType::Enum || p.type == ParamType::Bool)
+    return p.def + 1 <= p.max ? p.def + 1 : p.def - 1;
+  const double step = p.type == ParamType::Int ? std::max(1.0, p.step) : p.step;
+  return p.def + step <= p.max ? p.def + step : p.def - step;
+}
+// What the annealer runs with, read back from it, against what the
+// registry's values say.
+void checkAnnealerSees(const Session& s) {
+  auto e = energyParamsFrom(s.params());
+  auto o = annealOptionsFrom(s.params());
+  REQUIRE(e.isOk());
+  REQUIRE(o.isOk());
+  const EnergyParams& ep = s.annealer().energy().params();
+  CHECK(ep.weights.col == e.value().weights.col);
+  CHECK(ep.weights.area == e.value().weights.area);
+  CHECK(ep.weights.alike == e.value().weights.alike);
+  CHECK(ep.weights.opp == e.value().weights.opp);
+  CHECK(ep.weights.group == e.value().weights.group);
+  CHECK(ep.targetArea == e.value().targetArea);
+  CHECK(ep.exponent == e.value().exponent);
+  CHECK(ep.p == e.value().p);
+  const AnnealOptions& ao = s.annealer().options();
+  CHECK(ao.subgraph == o.value().subgraph);
+  CHECK(ao.cooling == o.value().cooling);
+  CHECK(ao.patience == o.value().patience);
+  CHECK(ao.randomProposal == o.value().randomProposal);
+  CHECK(ao.reheat == o.value().reheat);
+  CHECK(ao.unit == o.value().unit);
+  CHECK(ao.restarts == o.value().restarts);
+  CHECK(ao.maxVisits == o.value().maxVisits);
+  CHECK(ao.seed == o.value().seed);
+  CHECK(ao.algorithm == o.value().algorithm);
+  CHECK(ao.initialTemperature == o.value().initialTemperature);
+}
+}  // namespace
+
+TEST_CASE("session: every live parameter reaches the running optimiser, restart ones start a run",
+          "[session][params]") {
+  int live = 0, restart = 0;
+  for (const ParamSpec& p : paramSpecs()) {
+    if (p.apply != ParamApply::Live && p.apply != ParamApply::Restart) continue;
+    INFO("parameter " << p.name);
+    Session s = loaded();
+    REQUIRE(s.setParam("w-area", 0.5).isOk());  // so w-area = its default 0 is a change too
+    REQUIRE(s.segment().isOk());
+    runToEnd(s);
+    REQUIRE(s.progress().done);
+    const int64_t steps = s.progress().steps;
+    const double v = std::string(p.name) == "w-area" ? 0.25 : otherValue(p);
+    REQUIRE(s.setParam(p.name, v).isOk());
+    CHECK(s.params().get(p.name) == v);
+    CHECK_FALSE(s.progress().done);  // the optimisation runs again
+    checkAnnealerSees(s);
+    if (p.apply == ParamApply::Live && std::string(p.name) != "exponent" &&
+        std::string(p.name) != "p") {
+      CHECK(s.progress().steps == steps);  // the same run goes on, reheated
+      ++live;
+    } else {
+      CHECK(s.progress().steps == 0);  // a new run
+      ++restart;
+    }
+    runToEnd(s);
+  }
+  CHECK(live >= 14);
+  CHECK(restart >= 3);
+}
+
+TEST_CASE("session: segment, picture and load parameters leave the optimiser alone",
+          "[session][params]") {
+  Session s = loaded();
+  REQUIRE(s.segment().isOk());
+  runToEnd(s);
+  const Assignment best = s.best();
+  for (const ParamSpec& p : paramSpecs()) {
+    if (p.apply == ParamApply::Live || p.apply == ParamApply::Restart) continue;
+    if (p.type == ParamType::Enum && std::string(p.name) == "method") continue;
+    INFO("parameter " << p.name);
+    REQUIRE(s.setParam(p.name, otherValue(p)).isOk());
+    CHECK(s.progress().done);
+    CHECK(s.best() == best);
+  }
+}
+
+TEST_CASE("session: a fix list starts a fresh run with the regions pinned; bad entries are refused",
+          "[session][fixes]") {
+  Session s = loaded();
+  REQUIRE(s.segment().isOk());
+  auto list = parseFixList(R"({"fixes":[{"region":0,"value":"black"},{"x":63,"y":42,"value":0},
+                                        {"region":1,"value":"free"}]})",
+                           "f.json");
+  REQUIRE(list.isOk());
+  REQUIRE(s.setFixes(list.value(), "f.json").isOk());
+  CHECK(s.progress().steps == 0);
+  CHECK(s.fixes().size() == 2);
+  CHECK(s.fixedValue(0) == FixValue::Black);
+  const int corner = s.regionAt(63, 42).value();
+  CHECK(s.fixedValue(corner) == FixValue::White);
+  runToEnd(s);
+  CHECK(s.best()[0] == 1);
+  CHECK(s.best()[size_t(corner)] == 0);
+  // The same as fixing before the run: a second session pinned the same way.
+  Session t = loaded();
+  REQUIRE(t.segment().isOk());
+  REQUIRE(t.setFixes(list.value()).isOk());
+  runToEnd(t);
+  CHECK(t.best() == s.best());
+  // Bad lists: the session keeps its fixes.
+  auto far = parseFixList(R"([{"region":100000,"value":1}])", "g.json");
+  REQUIRE(far.isOk());
+  Status bad = s.setFixes(far.value(), "g.json");
+  CHECK(bad.message() ==
+        "g.json: fix 0: region 100000 is outside 0.." + std::to_string(s.graph().numRegions - 1));
+  CHECK(s.fixes().size() == 2);
+  auto off = parseFixList(R"([{"x":64,"y":0,"value":1}])", "h.json");
+  REQUIRE(off.isOk());
+  CHECK(s.setFixes(off.value(), "h.json").message() ==
+        "h.json: fix 0: pixel (64, 0) is outside the 64x43 image");
+  for (const char* text : {"[1]", R"([{"region":0}])", R"([{"region":0.5,"value":1}])",
+                           R"([{"value":"grey","region":0}])", R"({"nofixes":[]})", "[{"}) {
+    INFO(text);
+    CHECK_FALSE(parseFixList(text, "x.json").isOk());
+    CHECK(parseFixList(text, "x.json").status().message().rfind("x.json: ", 0) == 0);
+  }
+}
+
+TEST_CASE("session: given labels replace the segmenter and are relabelled 4-connected",
+          "[session][labels]") {
+  Session s = loaded();
+  IntImage l;
+  l.width = 64;
+  l.height = 43;
+  l.values.assign(64 * 43, 0);
+  for (int y = 0; y < 43; ++y)
+    for (int x = 0; x < 64; ++x)
+      l.values[size_t(y * 64 + x)] = (x / 16 + y / 11) % 2;  // a chequerboard of 2 ids
+  REQUIRE(s.useLabels(l).isOk());
+  CHECK(s.segmenterName() == "labels");
+  REQUIRE(s.segment().isOk());
+  CHECK(s.graph().numRegions == 16);  // 4 x 4 blocks, each its own 4-connected region
+  IntImage small = l;
+  small.width = 10;
+  CHECK(s.useLabels(small).message() == "label map is 10x43 but the image is 64x43");
+  l.values[5] = -1;
+  CHECK(s.useLabels(l).message() == "negative label id");
+  s.clearLabels();
+  CHECK(s.segmenterName() == "slic");
+}

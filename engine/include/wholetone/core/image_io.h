@@ -50,6 +50,8 @@ Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& li
 // their 16 bits; colour images are reduced to a packed 0xRRGGBB key, so a
 // painted colour map also works as a label map).
 Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLimits& limits = {});
+// Decode a label or feature map file: messages are prefixed with the path.
+Result<IntImage> loadIntImageFile(const std::string& path, const DecodeLimits& limits = {});
 
 // PNG encoding (deterministic bytes for the same pixels).
 std::vector<uint8_t> encodePngRGBA(const ImageRGBA8& img);

@@ -1,10 +1,11 @@
 // params.h - the parameter registry: the one source of truth for every
 // user-facing parameter (name, type, default, range, step, label, help,
-// group). The CLI derives its flags (--NAME VALUE) and --help from it,
-// `wholetone params --json` prints it, the wasm module hands it to the page
-// (paramSpecs()) which builds its sliders from it, and presets are named
-// value sets over it. Add a parameter by adding one row to kParams in
-// engine/src/core/params.cpp.
+// group, and how a change takes effect). The CLI derives its flags
+// (--NAME VALUE) and --help from it, `wholetone params --json` prints it, the
+// wasm module hands it to the page (paramSpecs()), which builds its sliders
+// and decides from `apply`, `methods` and `styles` what a change does, and
+// presets are named value sets over it. Add a parameter by adding one row to
+// kParams in engine/src/core/params.cpp (see CONTRIBUTING.md).
 //
 // Validation: ParamSet::set rejects unknown names, non-finite values,
 // values outside [min, max], non-integers for Int/Bool/Enum parameters, with
@@ -21,6 +22,17 @@ namespace wt {
 
 enum class ParamType { Int, Float, Bool, Enum };
 
+// How a change of the parameter takes effect in a session (Session for
+// artistic thresholding, AbstractSession for the region abstraction).
+enum class ParamApply {
+  Load,         // at the next photo (decoding limits)
+  Segment,      // at the next segmentation (segmenters, region limits)
+  Restart,      // starts a new optimisation run on the same segmentation
+  Live,         // the running optimisation at once, with the temperature bump of section 6
+  Picture,      // the finished picture only (post-processing, tracing)
+  Abstraction,  // the region abstraction only (its styles); a new abstraction run
+};
+
 struct ParamSpec {
   const char* name;  // kebab-case; the CLI flag is "--" + name
   ParamType type;
@@ -32,12 +44,19 @@ struct ParamSpec {
   const char* help;     // one sentence
   const char* group;    // "limits", "segment", "meanshift", "fh", ...
   const char* choices;  // Enum only: comma-separated names; else ""
+  ParamApply apply;     // how a change takes effect in a session
+  const char* methods;  // segmenters ("method" values) it belongs to, comma-separated; "": none
+  const char* styles;   // abstraction styles that read it, comma-separated; "": none
 };
 
 const std::vector<ParamSpec>& paramSpecs();
 const ParamSpec* findParam(const std::string& name);
 std::vector<std::string> enumChoices(const ParamSpec& spec);
+std::vector<std::string> paramMethods(const ParamSpec& spec);
+std::vector<std::string> paramStyles(const ParamSpec& spec);
 const char* paramTypeName(ParamType t);
+const char* paramApplyName(
+    ParamApply a);  // "load", "segment", "restart", "live", "picture", "abstraction"
 
 // A set of parameter values over the registry (defaults when unset).
 class ParamSet {
@@ -64,7 +83,10 @@ struct Preset {
 };
 const std::vector<Preset>& presets();
 const Preset* findPreset(const std::string& name);
-// Reset every parameter of the preset's groups, then apply its values.
+// Every value a preset sets, in registry order: its own values, and the
+// defaults of the rest of the "energy" and "post" groups (so a preset always
+// means the same picture). applyPreset sets them all; the JSON lists them.
+std::vector<std::pair<std::string, double>> presetValues(const Preset& preset);
 Status applyPreset(const std::string& name, ParamSet& params);
 
 // The registry and presets as JSON (for `params --json` and paramSpecs()).

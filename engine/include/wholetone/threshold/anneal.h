@@ -74,9 +74,13 @@
 // Live control: step(budget) performs at most `budget` region visits (one
 // visit = one subgraph enumeration or one swap search; a deterministic unit,
 // so results never depend on wall time) and returns a Progress value; it
-// allocates nothing. setWeights / setTargetArea / setSubgraphSize take effect
+// allocates nothing. setWeights / setTargetArea / setLiveOptions take effect
 // immediately, re-evaluate the best, raise T by "reheat" and resume the
-// annealing if it had finished. fix(region, Black|White|Free) pins a region
+// annealing if it had finished. The live options are the ones the registry
+// marks "live" in group "anneal": subgraph size, cooling, patience, random
+// proposals, reheat, temperature unit, restarts and the work bound (the
+// current run's schedule is planned again from them); the others (seed,
+// algorithm, initial temperature) need a new run (init or restart). fix(region, Black|White|Free) pins a region
 // (in the current and the best assignment); fixed regions never flip.
 // restart(seed) starts over with a new random assignment.
 //
@@ -149,7 +153,10 @@ class Annealer {
 
   Status setWeights(const Weights& w);
   Status setTargetArea(double t);
-  Status setSubgraphSize(int k);
+  // Applies the live fields of `o` (see above) to the running optimisation
+  // with one reheat; the other fields are ignored. InvalidArgument (nothing
+  // changes) when `o` is out of range.
+  Status setLiveOptions(const AnnealOptions& o);
   Status fix(int region, FixValue v);
   Status restart(uint64_t seed);
   // Makes `a` the current and best assignment and ends the run (phase Done),

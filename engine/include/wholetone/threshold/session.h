@@ -1,13 +1,23 @@
-// session.h - the facade the web page (through wasm), the node tests and the
-// native tests drive: photo -> segmentation -> region graph -> annealer ->
-// rendering. The browser runs exactly what the native tests cover.
+// session.h - artistic thresholding (Xu & Kaplan 2008) as one pipeline:
+// photo -> segmentation (or given labels) -> feature split -> region graph
+// -> annealer -> post-processing -> picture. The CLI's `threshold`, the wasm
+// binding (the web page and the embedding API) and the tests all drive this
+// class, so every surface runs the same steps in the same order.
 //
-// Parameters are the registry's (params.h). setParam applies live where the
-// paper allows it (section 6): energy weights, the target area, the exponent
-// and p, and the subgraph size change the running optimisation with a small
-// temperature bump; segmentation parameters take effect at the next
-// segment(). Fixes are stored as pixel positions, so they survive a new
-// segmentation (each fix pins the region under its pixel).
+// Parameters are the registry's (params.h); each says how a change takes
+// effect (ParamSpec::apply): "live" ones change the running optimisation at
+// once with the paper's temperature bump (section 6; weights, target area,
+// subgraph size, cooling, patience, ...), "restart" ones (seed, algorithm,
+// initial temperature) start a new run on the same segmentation, "segment"
+// ones take effect at the next segment(), "picture" ones only change the
+// finished picture. The exponent and p change every edge's cost: the run
+// starts anew on the new energy.
+//
+// Fixes (section 6) are stored as pixel positions, so they survive a new
+// segmentation (each fix pins the region under its pixel). Fixes that are
+// part of the problem from the start - those in place at segment(), or a
+// whole list given with setFixes - begin a fresh run with the regions already
+// pinned (no reheat); a fix made while the optimiser runs (fixAt) reheats.
 //
 // Work is measured in region visits (see anneal.h), never in wall time, so
 // the same calls give the same result however the page slices them.
@@ -23,6 +33,7 @@
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 #include "wholetone/threshold/anneal.h"
+#include "wholetone/threshold/fixes.h"
 #include "wholetone/threshold/postprocess.h"
 #include "wholetone/threshold/region_graph.h"
 
@@ -33,10 +44,18 @@ struct FixPoint {
   FixValue value = FixValue::Free;
 };
 
+// Milliseconds of the last segment(): the segmenter (or the given labels'
+// relabelling), then the feature split, region graph and optimiser start.
+struct SegmentTimings {
+  double segment = 0, graph = 0;
+};
+
 class Session {
  public:
   // ---- photo ----------------------------------------------------------------
   // Decodes (limit from "max-pixels"). On failure the previous photo stays.
+  // A new photo drops the features, the given labels, the segmentation and
+  // the fixes of the previous one.
   Status loadImage(const uint8_t* bytes, size_t size);
   Status setImage(const uint8_t* rgba, size_t size, int width, int height);
   bool hasImage() const { return photo_.width > 0; }
@@ -46,7 +65,7 @@ class Session {
   Status setParam(const std::string& name, double value);
   Status setParamText(const std::string& name, const std::string& text);
   // Several at once, all or nothing: validated together (so the weights may
-  // pass through "all zero" on the way), then applied live.
+  // pass through "all zero" on the way), then applied as the registry says.
   Status setParams(const std::vector<std::pair<std::string, double>>& values);
   const ParamSet& params() const { return params_; }
   Status applyPreset(const std::string& name);
@@ -58,20 +77,40 @@ class Session {
   Status setFeatures(const IntImage& features);
   void clearFeatures();
   bool hasFeatures() const { return !features_.values.empty(); }
+  const IntImage& features() const { return features_; }
+
+  // ---- given labels (instead of a segmenter) ------------------------------------
+  // A label map the size of the photo (non-negative ids, e.g. a label PNG
+  // written by `segment -o`): segment() uses it, relabelled into 4-connected
+  // regions, instead of running the segmenter. clearLabels() goes back to
+  // the segmenter.
+  Status useLabels(const IntImage& labels);
+  void clearLabels();
+  bool hasGivenLabels() const { return !givenLabels_.values.empty(); }
+  // "labels" when given labels are used, else the "method" parameter.
+  std::string segmenterName() const;
 
   // ---- pipeline -------------------------------------------------------------
-  // Segments with the current parameters, splits by features, builds the
-  // graph and starts a fresh optimisation (fixes re-applied by position).
+  // Segments with the current parameters (or takes the given labels), splits
+  // by features, builds the graph and starts a fresh optimisation with the
+  // fixes re-applied by position.
   Status segment();
   bool isSegmented() const { return graph_.numRegions > 0; }
   const LabelImage& labels() const { return labels_; }
   const RegionGraph& graph() const { return graph_; }
-  double segmentMs() const { return segmentMs_; }
+  const Annealer& annealer() const { return annealer_; }
+  const SegmentTimings& segmentTimings() const { return timings_; }
+  double segmentMs() const { return timings_.segment + timings_.graph; }
 
   Result<int> regionAt(int x, int y) const;
-  // Pins the region under (x, y) (Free unpins). Returns the region id.
+  // Pins the region under (x, y) (Free unpins) in the running optimisation
+  // (a reheat). Returns the region id.
   Result<int> fixAt(int x, int y, FixValue v);
   Status fixRegion(int region, FixValue v);
+  // Replaces every fix with `fixes` (ids and pixels checked against the
+  // segmentation; `source` prefixes messages, e.g. the file name) and starts
+  // a fresh run with them pinned. All or nothing.
+  Status setFixes(const std::vector<FixRequest>& fixes, const std::string& source = "fixes");
   void clearFixes();
   const std::vector<FixPoint>& fixes() const { return fixes_; }
   FixValue fixedValue(int region) const;
@@ -85,7 +124,6 @@ class Session {
   // (nothing changes) for a wrong size, values other than 0/1 or a
   // contradicted fix. Snapshot with best().
   Status restoreBest(const Assignment& a);
-  const IntImage& features() const { return features_; }
 
   // ---- rendering ------------------------------------------------------------
   // The finished picture of the current best assignment: section 5's
@@ -100,22 +138,23 @@ class Session {
   // Each region in its mean colour (what the optimiser sees).
   void renderMeanColours(ImageRGBA8& out) const;
 
-  // JSON: regions, assignment, energy breakdown, progress, fixes.
+  // The report of threshold/report.h (no timings).
   std::string reportJson() const;
 
  private:
   Status requireSegmented() const;
-  Status reapplyFixes();
-  Status applyLive(const std::vector<std::string>& names);
+  Status startOptimisation();
+  Status applyChanges(const std::vector<std::string>& names);
+  void dropSegmentation();
 
   ImageRGBA8 photo_;
   ParamSet params_;
-  IntImage features_;
+  IntImage features_, givenLabels_;
   LabelImage labels_;
   RegionGraph graph_;
   Annealer annealer_;
   std::vector<FixPoint> fixes_;
-  double segmentMs_ = 0;
+  SegmentTimings timings_;
 };
 
 }  // namespace wt

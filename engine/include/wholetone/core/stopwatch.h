@@ -1,0 +1,31 @@
+// stopwatch.h - wall-clock milliseconds for the stage timings of reports.
+// Timings are for people and benchmarks only: no result ever depends on them
+// (the optimiser measures work in region visits). steady_clock, natively and
+// in wasm.
+#pragma once
+
+#include <chrono>
+
+namespace wt {
+
+class Stopwatch {
+ public:
+  Stopwatch() : start_(Clock::now()) {}
+  // Milliseconds since construction or the last restart()/lap().
+  double ms() const {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
+  }
+  void restart() { start_ = Clock::now(); }
+  // ms(), then restart(): consecutive laps time consecutive stages.
+  double lap() {
+    const double t = ms();
+    restart();
+    return t;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start_;
+};
+
+}  // namespace wt

@@ -1,0 +1,74 @@
+// fixes.cpp - the fix list's form (see threshold/fixes.h).
+#include "wholetone/threshold/fixes.h"
+
+#include <cstdint>
+
+namespace wt {
+
+Result<FixValue> parseFixValue(const JsonValue& v, const std::string& where) {
+  if (v.isString()) {
+    if (v.string == "black") return FixValue::Black;
+    if (v.string == "white") return FixValue::White;
+    if (v.string == "free") return FixValue::Free;
+  } else if (v.isNumber()) {
+    if (v.number == 1) return FixValue::Black;
+    if (v.number == 0) return FixValue::White;
+    if (v.number == -1) return FixValue::Free;
+  } else if (v.isNull()) {
+    return FixValue::Free;
+  }
+  return invalidArgument(where + ": \"value\" must be \"black\", \"white\", \"free\", 1, 0 or -1");
+}
+
+Result<std::vector<FixRequest>> parseFixList(const std::string& json, const std::string& source) {
+  auto parsed = parseJson(json);
+  if (!parsed) return Status(parsed.status().code(), source + ": " + parsed.status().message());
+  const JsonValue* list = &parsed.value();
+  if (list->isObject()) list = list->find("fixes");
+  if (!list || !list->isArray())
+    return badData(source + ": expected an array of fixes or {\"fixes\": [...]}");
+  std::vector<FixRequest> out;
+  for (size_t k = 0; k < list->array.size(); ++k) {
+    const JsonValue& e = list->array[k];
+    const std::string where = source + ": fix " + std::to_string(k);
+    if (!e.isObject()) return badData(where + " is not an object");
+    const JsonValue* value = e.find("value");
+    if (!value) return badData(where + " has no \"value\"");
+    auto fv = parseFixValue(*value, where);
+    if (!fv) return fv.status();
+    FixRequest f;
+    f.value = fv.value();
+    if (const JsonValue* r = e.find("region")) {
+      if (!r->isNumber() || r->number != double(int64_t(r->number)))
+        return badData(where + ": \"region\" must be an integer");
+      if (r->number < 0 || r->number > 2147483647.0)
+        return invalidArgument(where + ": region " + std::to_string(int64_t(r->number)) +
+                               " is not a region id");
+      f.region = int(r->number);
+    } else {
+      const JsonValue* x = e.find("x");
+      const JsonValue* y = e.find("y");
+      if (!x || !y || !x->isNumber() || !y->isNumber())
+        return badData(where + " needs \"region\" or \"x\" and \"y\"");
+      if (!(x->number >= 0 && y->number >= 0 && x->number < 2147483647.0 &&
+            y->number < 2147483647.0))
+        return invalidArgument(where + ": pixel (" + std::to_string(int64_t(x->number)) + ", " +
+                               std::to_string(int64_t(y->number)) + ") is outside the image");
+      f.x = int(x->number);
+      f.y = int(y->number);
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+const char* fixValueName(FixValue v) {
+  switch (v) {
+    case FixValue::Black: return "black";
+    case FixValue::White: return "white";
+    case FixValue::Free: return "free";
+  }
+  return "free";
+}
+
+}  // namespace wt
