@@ -30,6 +30,7 @@ add_library(wt_engine STATIC
   # imgproc: blur, resize
   src/imgproc/blur.cpp
   src/imgproc/resize.cpp
+  src/imgproc/overlay.cpp
   # segment: the oversegmentation suite and its metrics
   src/segment/segment.cpp
   src/segment/meanshift.cpp
@@ -54,6 +55,8 @@ add_library(wt_engine STATIC
   src/abstract/lanes.cpp
   src/abstract/styles.cpp
   src/abstract/abstraction.cpp
+  src/abstract/session.cpp
+  src/abstract/report.cpp
   # vector: the Selinger tracer, SVG, raster output, PBM
   src/vector/trace.cpp
   src/vector/svg.cpp

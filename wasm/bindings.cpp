@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "wholetone/abstract/abstraction.h"
-#include "wholetone/core/color.h"
+#include "wholetone/abstract/report.h"
+#include "wholetone/abstract/session.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
 #include "wholetone/core/params.h"
@@ -119,30 +119,6 @@ val decodeImage(const val& data, const val& maxPixels) {
   });
 }
 
-// Luminance threshold of an RGBA image at L* = level (the C_col-only optimum
-// per pixel): the foundation preview until segment-based thresholding lands.
-val thresholdLuminance(const val& rgba, int width, int height, double level) {
-  return guarded([&] {
-    if (width <= 0 || height <= 0) throwJsError("width and height must be positive");
-    std::vector<uint8_t> px = bytesFromJs(rgba);
-    if (px.size() != size_t(width) * size_t(height) * 4)
-      throwJsError("pixel buffer has " + std::to_string(px.size()) + " bytes, expected " +
-                   std::to_string(size_t(width) * size_t(height) * 4));
-    if (!(level >= 0 && level <= 100)) throwJsError("level must be in [0, 100]");
-    wt::ImageRGBA8 img;
-    img.width = width;
-    img.height = height;
-    img.pixels = std::move(px);
-    wt::LabImage lab = wt::toLab(img);
-    for (size_t i = 0; i < img.size(); ++i) {
-      uint8_t v = lab.pixels[i].L < level ? 0 : 255;
-      img.pixels[4 * i] = img.pixels[4 * i + 1] = img.pixels[4 * i + 2] = v;
-      img.pixels[4 * i + 3] = 255;
-    }
-    return imageToJs(img);
-  });
-}
-
 std::string version() { return wt::kVersion; }
 
 // Diagnostics: executes a wasm trap (what a crash inside the engine looks
@@ -196,78 +172,87 @@ int intArg(const val& v, const char* what) {
   return int(d);
 }
 
-// ---- region-growth abstraction (GI 2020; abstract/abstraction.h) ----------------
-// abstract(photo, style, values, reference, onProgress) -> {width, height, pixels, png,
-// svg, report}: abstractImage over a ParamSet of registry defaults plus
-// `values` ({name: number | string | boolean}, validated all or nothing).
-// style: a name (modal|rdp|fourier|bw|palette) or null for values.style.
-// reference (palette style only, else ignored): encoded image bytes or
-// {pixels, width, height}; its k-means palette has palette-k colours.
-// svg is the shapes' SVG for rdp/fourier, else null. report: seeds, regions
-// before/after flattening, pixels visited, palette, milliseconds per stage.
-
-// Fills `params` from a JS object; throws a JS Error naming the parameter.
-void paramsFromJs(const val& values, wt::ParamSet& params) {
-  if (values.isUndefined() || values.isNull()) return;
+// {name: number | string | boolean, ...} as (name, value) pairs, each
+// validated on its own (strings parsed as the CLI parses them: enum names,
+// true/false); the session then validates them together. undefined/null:
+// none. Throws a JS Error naming the parameter.
+std::vector<std::pair<std::string, double>> paramListFromJs(const val& values, const char* what) {
+  std::vector<std::pair<std::string, double>> list;
+  if (values.isUndefined() || values.isNull()) return list;
   if (values.typeOf().as<std::string>() != "object" ||
       val::global("Array").call<bool>("isArray", values))
-    throwJsError("parameters must be an object of {name: value}");
+    throwJsError(std::string(what) + " must be an object of {name: value}");
   val keys = val::global("Object").call<val>("keys", values);
   const int n = keys["length"].as<int>();
   for (int i = 0; i < n; ++i) {
     std::string name = keys[i].as<std::string>();
     val v = values[name];
+    wt::ParamSet probe;
     if (v.isString())
-      throwIfError(params.setFromString(name, v.as<std::string>()));
+      throwIfError(probe.setFromString(name, v.as<std::string>()));
     else if (v.isNumber())
-      throwIfError(params.set(name, v.as<double>()));
+      throwIfError(probe.set(name, v.as<double>()));
     else if (v.isTrue() || v.isFalse())
-      throwIfError(params.set(name, v.isTrue() ? 1 : 0));
+      throwIfError(probe.set(name, v.isTrue() ? 1 : 0));
     else
       throwJsError("parameter '" + name + "' needs a number or a string");
+    list.emplace_back(name, probe.get(name));
   }
+  return list;
 }
 
-// The abstraction style: the argument (a name, or undefined/null for the
-// parameters' "style").
-wt::AbstractStyle styleFromJs(const val& styleArg, const wt::ParamSet& params) {
-  std::string name = params.getChoice("style");
-  if (!styleArg.isUndefined() && !styleArg.isNull()) {
-    if (!styleArg.isString()) throwJsError("style must be a string (modal|rdp|fourier|bw|palette)");
-    name = styleArg.as<std::string>();
-  }
-  auto style = wt::parseAbstractStyle(name);
-  throwIfError(style.status());
-  return style.value();
-}
+// ---- region-growth abstraction (GI 2020; abstract/session.h) --------------
+// abstract(photo, style, values, reference, onProgress) -> {width, height,
+// pixels, png, svg, report}: an AbstractSession with the registry's
+// defaults plus `values`, the photo (encoded bytes or {pixels, width,
+// height}), style (a name, or null for values.style) and, for the palette
+// style, the reference image (bytes or {pixels, width, height}). svg is the
+// shapes' SVG for rdp/fourier, else null; report is abstract/report.h's.
 
-// Encoded bytes (decoded with the max-pixels limit) or {pixels, width, height}.
-wt::ImageRGBA8 imageFromJs(const val& img, const wt::ParamSet& params, const std::string& what) {
-  wt::DecodeLimits limits;
-  limits.maxPixels = int64_t(params.get("max-pixels"));
-  if (img.instanceof (val::global("Uint8Array")) || img.instanceof (val::global("ArrayBuffer"))) {
-    std::vector<uint8_t> bytes = bytesFromJs(
-        img.instanceof (val::global("ArrayBuffer")) ? val::global("Uint8Array").new_(img) : img);
-    auto decoded = wt::decodeImage(bytes.data(), bytes.size(), limits);
-    if (!decoded) throwJsError(what + ": " + decoded.status().message());
-    return decoded.take();
-  }
+// Encoded bytes (Uint8Array / ArrayBuffer) or {pixels, width, height}.
+bool isBytes(const val& img) {
+  return img.instanceof (val::global("Uint8Array")) || img.instanceof (val::global("ArrayBuffer"));
+}
+std::vector<uint8_t> bytesOf(const val& img) {
+  return bytesFromJs(img.instanceof
+                     (val::global("ArrayBuffer")) ? val::global("Uint8Array").new_(img) : img);
+}
+wt::ImageRGBA8 rgbaFromJs(const val& img, const std::string& what) {
   if (img.typeOf().as<std::string>() != "object" || img.isNull())
     throwJsError(what + " must be image bytes (Uint8Array) or {pixels, width, height}");
-  int w = intArg(img["width"], (what + " width").c_str());
-  int h = intArg(img["height"], (what + " height").c_str());
-  if (w <= 0 || h <= 0) throwJsError(what + ": width and height must be positive");
-  if (int64_t(w) * h > limits.maxPixels)
-    throwJsError(what + ": " + std::to_string(w) + "x" + std::to_string(h) +
-                 " is above the limit of " + std::to_string(limits.maxPixels) + " pixels");
   wt::ImageRGBA8 out;
-  out.width = w;
-  out.height = h;
+  out.width = intArg(img["width"], (what + " width").c_str());
+  out.height = intArg(img["height"], (what + " height").c_str());
   out.pixels = bytesFromJs(img["pixels"]);
-  if (out.pixels.size() != size_t(w) * size_t(h) * 4)
-    throwJsError(what + ": pixel buffer has " + std::to_string(out.pixels.size()) +
-                 " bytes, expected " + std::to_string(size_t(w) * size_t(h) * 4));
   return out;
+}
+
+// The session for one abstraction call: parameters, style, photo, reference.
+void setUpAbstraction(wt::AbstractSession& a, const val& photo, const val& styleArg,
+                      const val& values, const val& reference) {
+  throwIfError(a.setParams(paramListFromJs(values, "parameters")));
+  if (!styleArg.isUndefined() && !styleArg.isNull()) {
+    if (!styleArg.isString()) throwJsError("style must be a string (modal|rdp|fourier|bw|palette)");
+    auto st = wt::parseAbstractStyle(styleArg.as<std::string>());
+    throwIfError(st.status());
+    throwIfError(a.setStyle(st.value()));
+  }
+  if (!photo.isUndefined()) {
+    if (isBytes(photo)) {
+      std::vector<uint8_t> b = bytesOf(photo);
+      throwIfError(a.loadImage(b.data(), b.size()));
+    } else {
+      throwIfError(a.setImage(rgbaFromJs(photo, "photo")));
+    }
+  }
+  if (a.style() == wt::AbstractStyle::Palette && !reference.isUndefined() && !reference.isNull()) {
+    if (isBytes(reference)) {
+      std::vector<uint8_t> b = bytesOf(reference);
+      throwIfError(a.loadReference(b.data(), b.size()));
+    } else {
+      throwIfError(a.setReference(rgbaFromJs(reference, "reference image")));
+    }
+  }
 }
 
 // ---- lanes grown in separate workers (abstract/abstraction.h growAbstractionLane) --
@@ -428,96 +413,53 @@ wt::GrowthProgress progressFromJs(const val& fn, const std::string& what) {
 val abstractLaneFree(const val& photo, const val& style, const val& values, const val& lane,
                      const val& lanes, const val& onProgress) {
   return guarded([&] {
-    wt::ParamSet params;
-    paramsFromJs(values, params);
-    const wt::AbstractStyle st = styleFromJs(style, params);
-    wt::ImageRGBA8 img = imageFromJs(photo, params, "photo");
-    auto g = wt::growAbstractionLane(img, params, intArg(lane, "lane"), intArg(lanes, "lanes"),
-                                     progressFromJs(onProgress, "abstractLane"), &st);
+    wt::AbstractSession a;
+    setUpAbstraction(a, photo, style, values, val::undefined());
+    auto g = a.growLane(intArg(lane, "lane"), intArg(lanes, "lanes"),
+                        progressFromJs(onProgress, "abstractLane"));
     throwIfError(g.status());
     return laneToJs(g.value());
   });
 }
 
-val abstractionToJs(const wt::ImageRGBA8& photo, const val& styleArg, const val& values,
-                    const val& reference, const val& onProgress = val::undefined(),
-                    const val& laneResults = val::undefined()) {
-  wt::ParamSet params;
-  paramsFromJs(values, params);
-  const wt::AbstractStyle style = styleFromJs(styleArg, params);
-  wt::PaletteResult palette;
-  double paletteMs = 0;
-  if (style == wt::AbstractStyle::Palette) {
-    if (reference.isUndefined() || reference.isNull())
-      throwJsError("the palette style needs a reference image");
-    const double t0 = emscripten_get_now();
-    wt::ImageRGBA8 ref = imageFromJs(reference, params, "reference image");
-    auto pal = wt::paletteFromImage(ref, params.getInt("palette-k"));
-    throwIfError(pal.status());
-    palette = pal.take();
-    paletteMs = emscripten_get_now() - t0;
-  }
-  // Growth progress to JS (regions grown, of all), from inside the one call:
-  // the worker posts it to the page while the call goes on.
-  const wt::GrowthProgress progress = progressFromJs(onProgress, "abstract");
-  std::vector<wt::GrownLane> lanes;
-  const bool fromLanes = !laneResults.isUndefined();
-  if (fromLanes) {
+// Runs the abstraction (here, or from lanes grown elsewhere) and returns
+// {width, height, pixels, png, svg, report}.
+val runAbstraction(wt::AbstractSession& a, const val& onProgress,
+                   const val& laneResults = val::undefined()) {
+  if (!a.hasImage()) throwJsError("no photo loaded");
+  if (a.style() == wt::AbstractStyle::Palette && !a.hasReference())
+    throwJsError("the palette style needs a reference image");
+  if (laneResults.isUndefined()) {
+    // Growth progress to JS (regions grown, of all), from inside the one
+    // call: the worker posts it to the page while the call goes on.
+    throwIfError(a.run(progressFromJs(onProgress, "abstract")));
+  } else {
     if (!val::global("Array").call<bool>("isArray", laneResults))
       throwJsError("abstractFromLanes: lanes must be an array of lane results");
+    std::vector<wt::GrownLane> lanes;
     const int n = laneResults["length"].as<int>();
     for (int i = 0; i < n; ++i) lanes.push_back(laneFromJs(laneResults[i]));
+    throwIfError(a.runFromLanes(lanes));
   }
-  auto result = fromLanes ? wt::abstractImageFromLanes(photo, params, &style, &palette, lanes)
-                          : wt::abstractImage(photo, params, &style, &palette, progress);
-  throwIfError(result.status());
-  const wt::Abstraction& a = result.value();
-  const bool shapes = style == wt::AbstractStyle::Rdp || style == wt::AbstractStyle::Fourier;
-
-  val o = imageToJs(a.image);
-  o.set("png", copyOut(wt::encodePngRGBA(a.image)));
-  if (shapes) {
-    const int scale = std::max(1, std::min(8, int(params.get("background-sigma"))));
-    o.set("svg", wt::shapesToSvg(a.image.width, a.image.height, a.shapes, a.background,
-                                 wt::Rgb8{255, 255, 255}, scale));
-  } else {
+  val o = imageToJs(a.result().image);
+  o.set("png", copyOut(a.png()));
+  auto svg = a.svg();
+  if (svg)
+    o.set("svg", svg.value());
+  else
     o.set("svg", val::null());
-  }
-  const wt::OverlappingRegions& R = a.regions;
-  const double N = double(photo.size());
-  wt::JsonWriter w;
-  w.beginObject();
-  w.key("style").value(wt::abstractStyleName(style));
-  w.key("width").value(photo.width).key("height").value(photo.height);
-  w.key("seeds").value(int(a.seeds.seeds.size()));
-  w.key("regionsBeforeFlattening").value(R.numRegions());
-  w.key("regionsAfterFlattening").value(a.flat.labels.numRegions);
-  w.key("pixelsVisited").value(R.visited);
-  // Regions stopped early because they provably own no pixel (growth-mode fast).
-  w.key("hiddenRegions").value(R.numHidden);
-  w.key("cappedRegions").value(R.numCapped);
-  w.key("averageOverlap").value(N > 0 ? double(R.visited) / N : 0.0);
-  if (shapes) w.key("shapes").value(int(a.shapes.size()));
-  if (style == wt::AbstractStyle::Palette) {
-    w.key("palette");
-    wt::writePaletteJson(w, palette);
-  }
-  w.key("timings").beginObject();
-  if (style == wt::AbstractStyle::Palette) w.key("palette").value(paletteMs);
-  wt::writeStageTimingFields(w, a.timings);
-  w.endObject();
-  w.endObject();
-  o.set("report", val::global("JSON").call<val>("parse", w.str()));
+  auto report = wt::abstractionReportJson(a);
+  throwIfError(report.status());
+  o.set("report", val::global("JSON").call<val>("parse", report.value()));
   return o;
 }
 
 val abstractFree(const val& photo, const val& style, const val& values, const val& reference,
                  const val& onProgress) {
   return guarded([&] {
-    wt::ParamSet params;
-    paramsFromJs(values, params);
-    wt::ImageRGBA8 img = imageFromJs(photo, params, "photo");
-    return abstractionToJs(img, style, values, reference, onProgress);
+    wt::AbstractSession a;
+    setUpAbstraction(a, photo, style, values, reference);
+    return runAbstraction(a, onProgress);
   });
 }
 
@@ -556,28 +498,9 @@ class SessionJs {
   // {name: number | string | boolean, ...}, all or nothing.
   void setParams(const val& values) {
     guarded([&] {
-      if (values.typeOf().as<std::string>() != "object" || values.isNull() ||
-          val::global("Array").call<bool>("isArray", values))
+      if (values.isUndefined() || values.isNull())
         throwJsError("setParams needs an object of {name: value}");
-      val keys = val::global("Object").call<val>("keys", values);
-      const int n = keys["length"].as<int>();
-      std::vector<std::pair<std::string, double>> list;
-      for (int i = 0; i < n; ++i) {
-        std::string name = keys[i].as<std::string>();
-        val v = values[name];
-        wt::ParamSet probe;
-        if (v.isString()) {
-          throwIfError(probe.setFromString(name, v.as<std::string>()));
-        } else if (v.isNumber()) {
-          throwIfError(probe.set(name, v.as<double>()));
-        } else if (v.isTrue() || v.isFalse()) {
-          throwIfError(probe.set(name, v.isTrue() ? 1 : 0));
-        } else {
-          throwJsError("parameter '" + name + "' needs a number or a string");
-        }
-        list.emplace_back(name, probe.get(name));
-      }
-      throwIfError(s_.setParams(list));
+      throwIfError(s_.setParams(paramListFromJs(values, "setParams")));
       return 0;
     });
   }
@@ -703,30 +626,50 @@ class SessionJs {
   }
   std::string reportJson() const { return s_.reportJson(); }
   // The region-growth abstraction of the current photo (see abstractFree);
-  // the session itself is not changed.
+  // the session itself is not changed. abstractFromLanes: the same from
+  // lanes grown elsewhere (Module.abstractLane on this photo with the same
+  // values). abstractWithProgress: calling onProgress(done, total) as
+  // regions finish growing.
   val abstract(const val& style, const val& values, const val& reference) {
-    return guarded([&] {
-      if (!s_.hasImage()) throwJsError("no photo loaded");
-      return abstractionToJs(s_.photo(), style, values, reference);
-    });
+    return abstractOfPhoto(style, values, reference, val::undefined(), val::undefined());
   }
-  // The same from lanes grown elsewhere (Module.abstractLane on this photo
-  // with the same values; not for rdp/fourier).
   val abstractFromLanes(const val& style, const val& values, const val& reference,
                         const val& lanes) {
-    return guarded([&] {
-      if (!s_.hasImage()) throwJsError("no photo loaded");
-      return abstractionToJs(s_.photo(), style, values, reference, val::undefined(), lanes);
-    });
+    return abstractOfPhoto(style, values, reference, val::undefined(), lanes);
   }
-  // The same, calling onProgress(done, total) as regions finish growing.
   val abstractWithProgress(const val& style, const val& values, const val& reference,
                            const val& onProgress) {
-    return guarded([&] {
-      if (!s_.hasImage()) throwJsError("no photo loaded");
-      return abstractionToJs(s_.photo(), style, values, reference, onProgress);
+    return abstractOfPhoto(style, values, reference, onProgress, val::undefined());
+  }
+
+  // ---- fix lists and given labels (threshold/fixes.h, session.h) ----
+  // A fix list (JSON text, or the same as a JS value: an array or {fixes})
+  // replaces every fix and starts a fresh run with them pinned.
+  void setFixes(const val& list) {
+    guarded([&] {
+      const std::string text = list.isString()
+                                   ? list.as<std::string>()
+                                   : val::global("JSON").call<std::string>("stringify", list);
+      auto fixes = wt::parseFixList(text, "fixes");
+      throwIfError(fixes.status());
+      throwIfError(s_.setFixes(fixes.value(), "fixes"));
+      return 0;
     });
   }
+  // A label image (e.g. a 16-bit label PNG from `segment -o`) used instead
+  // of the segmenter from the next segment() on.
+  void useLabels(const val& bytes) {
+    guarded([&] {
+      std::vector<uint8_t> b = bytesFromJs(bytes);
+      wt::DecodeLimits limits;
+      limits.maxPixels = int64_t(s_.params().get("max-pixels"));
+      auto l = wt::decodeIntImage(b.data(), b.size(), limits);
+      throwIfError(l.status());
+      throwIfError(s_.useLabels(l.value()));
+      return 0;
+    });
+  }
+  void clearLabels() { s_.clearLabels(); }
 
   // ---- high-level features (session.h; negative values = no feature) ----
   void setFeatures(const val& values, const val& w, const val& h) {
@@ -775,6 +718,17 @@ class SessionJs {
   }
 
  private:
+  val abstractOfPhoto(const val& style, const val& values, const val& reference,
+                      const val& onProgress, const val& lanes) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      wt::AbstractSession a;
+      setUpAbstraction(a, val::undefined(), style, values, reference);
+      throwIfError(a.setImage(s_.photo()));
+      return runAbstraction(a, onProgress, lanes);
+    });
+  }
+
   wt::Session s_;
   wt::ImageRGBA8 frame_;  // reused render buffer
 };
@@ -787,7 +741,6 @@ EMSCRIPTEN_BINDINGS(wholetone) {
   emscripten::function("paramSpecs", &paramSpecs);
   emscripten::function("probeImage", &probeImage);
   emscripten::function("decodeImageRaw", &decodeImage);
-  emscripten::function("thresholdLuminance", &thresholdLuminance);
   emscripten::class_<SessionJs>("Session")
       .constructor<>()
       .function("loadImage", &SessionJs::loadImage)
@@ -818,6 +771,9 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
       .function("abstractFromLanes", &SessionJs::abstractFromLanes)
+      .function("setFixes", &SessionJs::setFixes)
+      .function("useLabels", &SessionJs::useLabels)
+      .function("clearLabels", &SessionJs::clearLabels)
       .function("setFeatures", &SessionJs::setFeatures)
       .function("loadFeatures", &SessionJs::loadFeatures)
       .function("clearFeatures", &SessionJs::clearFeatures)

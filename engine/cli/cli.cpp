@@ -1,11 +1,14 @@
 // cli.cpp - argument parsing and help text derived from the registry.
 #include "cli.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 #include "wholetone/core/image_io.h"
 
@@ -116,5 +119,28 @@ Status writeText(const std::string& path, const std::string& text) {
   }
   return writeFileBytes(path, std::vector<uint8_t>(text.begin(), text.end()));
 }
+
+Result<IntImage> loadMapFor(const std::string& path, const char* what, const ImageRGBA8& photo,
+                            const DecodeLimits& limits) {
+  auto m = loadIntImageFile(path, limits);
+  if (!m) return m.status();
+  if (m.value().width != photo.width || m.value().height != photo.height)
+    return invalidArgument(path + ": " + what + " is " + std::to_string(m.value().width) + "x" +
+                           std::to_string(m.value().height) + " but the image is " +
+                           std::to_string(photo.width) + "x" + std::to_string(photo.height));
+  return m;
+}
+
+int64_t peakMemoryBytes() {
+#if defined(__wasm__)
+  return int64_t(__builtin_wasm_memory_size(0)) * 65536;
+#else
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) != 0) return 0;
+  return int64_t(ru.ru_maxrss) * 1024;
+#endif
+}
+
+double cpuMs() { return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC; }
 
 }  // namespace wt::cli

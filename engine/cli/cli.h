@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "wholetone/core/image_io.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 
@@ -62,5 +63,16 @@ Result<double> numberOption(const Args& a, const std::string& name, double def, 
 
 // Writes text to a file, or to stdout when path is "-".
 Status writeText(const std::string& path, const std::string& text);
+
+// A label, feature or ground-truth map file for `photo`: decoded with the
+// limits, and refused unless it has the photo's size ("PATH: WHAT is WxH but
+// the image is WxH").
+Result<IntImage> loadMapFor(const std::string& path, const char* what, const ImageRGBA8& photo,
+                            const DecodeLimits& limits);
+
+// For the reports: peak memory in bytes (the resident set natively; the
+// linear memory in wasm, which only grows) and the process's CPU time in ms.
+int64_t peakMemoryBytes();
+double cpuMs();
 
 }  // namespace wt::cli

@@ -2,7 +2,6 @@
 // downscale, e.g. for photos above the pixel limit) and `wholetone blur`
 // (decode -> CIELAB -> Gaussian blur -> sRGB PNG; also the benchmark's
 // foundation stage).
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -10,16 +9,12 @@
 #include "wholetone/core/color.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
+#include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/blur.h"
 #include "wholetone/imgproc/resize.h"
 
 namespace wt::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 Result<ImageRGBA8> loadInput(const Args& a) {
   if (a.positional.empty()) return invalidArgument("missing IMAGE argument");
@@ -50,16 +45,14 @@ Status runBlur(const Args& a) {
   double sigma = std::strtod(sigmaText.c_str(), &end);
   if (sigmaText.empty() || *end != '\0' || !(sigma >= 0 && sigma <= 100))
     return invalidArgument("--sigma must be a number in [0, 100], not '" + sigmaText + "'");
-  auto t0 = Clock::now();
+  Stopwatch clock;
   auto img = loadInput(a);
   if (!img) return img.status();
-  double tDecode = msSince(t0);
-  auto t1 = Clock::now();
+  const double tDecode = clock.lap();
   LabImage lab = toLab(img.value());
-  double tLab = msSince(t1);
-  auto t2 = Clock::now();
+  const double tLab = clock.lap();
   LabImage blurred = gaussianBlur(lab, sigma);
-  double tBlur = msSince(t2);
+  const double tBlur = clock.lap();
   if (a.has("o")) {
     ImageRGBA8 out = img.value();
     for (size_t i = 0; i < out.size(); ++i) {

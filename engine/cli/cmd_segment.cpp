@@ -9,30 +9,23 @@
 // ground-truth label maps (metrics.h, averaged over them).
 // --json prints one JSON object: method, params, size, regions, edges
 // (adjacent region pairs), timings in ms, peakRssKb, eval.
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
+#include "wholetone/core/stopwatch.h"
+#include "wholetone/imgproc/overlay.h"
 #include "wholetone/segment/metrics.h"
 #include "wholetone/segment/segment.h"
 #include "wholetone/threshold/region_graph.h"
 
 namespace wt::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",     "slic",
                                           "quickshift", "regiongrowth", "limits", "threads"};
@@ -68,29 +61,16 @@ int64_t countAdjacentPairs(const LabelImage& l) {
   return int64_t(std::unique(pairs.begin(), pairs.end()) - pairs.begin());
 }
 
-// Peak memory in KiB: getrusage natively; in wasm the linear memory size
-// (it only grows, so it is the peak of the heap).
-int64_t peakRssKb() {
-#ifdef __EMSCRIPTEN__
-  return int64_t(__builtin_wasm_memory_size(0)) * 64;
-#else
-  struct rusage ru;
-  if (getrusage(RUSAGE_SELF, &ru) != 0) return -1;
-  return int64_t(ru.ru_maxrss);
-#endif
-}
-
 Status runSegment(const Args& a) {
   if (a.positional.size() != 1) return invalidArgument("segment needs exactly one IMAGE");
   const std::string& path = a.positional[0];
-  const auto tStart = Clock::now();
+  Stopwatch total, clock;
   DecodeLimits limits;
   limits.maxPixels = int64_t(a.params.get("max-pixels"));
-  auto t0 = Clock::now();
   auto photoR = loadImageFile(path, limits);
   if (!photoR) return photoR.status();
   const ImageRGBA8& photo = photoR.value();
-  const double decodeMs = msSince(t0);
+  const double decodeMs = clock.lap();
 
   // Ground truths are read before the (possibly long) segmentation, so a
   // bad file fails fast.
@@ -100,14 +80,8 @@ Status runSegment(const Args& a) {
     gtPaths = splitList(a.get("eval"));
     if (gtPaths.empty()) return invalidArgument("--eval needs at least one ground-truth PNG");
     for (const auto& g : gtPaths) {
-      auto bytes = readFileBytes(g);
-      if (!bytes) return bytes.status();
-      auto gi = decodeIntImage(bytes.value().data(), bytes.value().size(), limits);
-      if (!gi) return Status(gi.status().code(), g + ": " + gi.status().message());
-      if (gi.value().width != photo.width || gi.value().height != photo.height)
-        return invalidArgument(g + ": ground truth is " + std::to_string(gi.value().width) + "x" +
-                               std::to_string(gi.value().height) + " but the image is " +
-                               std::to_string(photo.width) + "x" + std::to_string(photo.height));
+      auto gi = loadMapFor(g, "ground truth", photo, limits);
+      if (!gi) return gi.status();
       gts.push_back(gi.take());
     }
   }
@@ -122,78 +96,62 @@ Status runSegment(const Args& a) {
   }
   IntImage features;
   if (a.has("features")) {
-    const std::string f = a.get("features");
-    auto bytes = readFileBytes(f);
-    if (!bytes) return bytes.status();
-    auto fi = decodeIntImage(bytes.value().data(), bytes.value().size(), limits);
-    if (!fi) return Status(fi.status().code(), f + ": " + fi.status().message());
-    if (fi.value().width != photo.width || fi.value().height != photo.height)
-      return invalidArgument(f + ": feature map is " + std::to_string(fi.value().width) + "x" +
-                             std::to_string(fi.value().height) + " but the image is " +
-                             std::to_string(photo.width) + "x" + std::to_string(photo.height));
+    auto fi = loadMapFor(a.get("features"), "feature map", photo, limits);
+    if (!fi) return fi.status();
     features = fi.take();
   }
 
   SegmentStats stats;
-  const std::clock_t cpu0 = std::clock();
+  const double cpu0 = cpuMs();
   auto labR = segment(photo, a.params, &stats);
-  const double segmentCpuMs = 1000.0 * double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const double segmentCpuMs = cpuMs() - cpu0;
   if (!labR) return labR.status();
   // High-level features (Xu & Kaplan section 2): split regions that cross a
   // feature boundary.
   double featuresMs = 0;
   int regionsBeforeSplit = labR.value().numRegions;
   if (a.has("features")) {
-    t0 = Clock::now();
+    clock.restart();
     auto split = splitByFeatures(labR.value(), features);
     if (!split) return split.status();
     labR = split.take();
     WT_RETURN_IF_ERROR(
         checkRegionLimit(labR.value().numRegions, a.params, "the feature-split segmentation"));
-    featuresMs = msSince(t0);
+    featuresMs = clock.ms();
   }
   const LabelImage& labels = labR.value();
 
-  t0 = Clock::now();
+  clock.restart();
   const int64_t edges = countAdjacentPairs(labels);
-  const double edgesMs = msSince(t0);
+  const double edgesMs = clock.ms();
 
   double writeMs = 0;
   if (a.has("o")) {
-    t0 = Clock::now();
+    clock.restart();
     if (labels.numRegions > 65536)
       return invalidArgument("-o: " + std::to_string(labels.numRegions) +
                              " regions do not fit a 16-bit label PNG (at most 65536)");
     std::vector<uint16_t> v(labels.size());
     for (size_t i = 0; i < v.size(); ++i) v[i] = uint16_t(labels.labels[i]);
     WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), encodePngGray16(labels.width, labels.height, v)));
-    writeMs += msSince(t0);
+    writeMs += clock.ms();
   }
   if (a.has("overlay")) {
-    t0 = Clock::now();
+    clock.restart();
     ImageRGBA8 ov = photo;
-    const std::vector<uint8_t> b = boundaryMap(labels.labels.data(), labels.width, labels.height);
-    for (size_t i = 0; i < b.size(); ++i) {
-      uint8_t* p = &ov.pixels[4 * i];
-      if (b[i]) {
-        p[0] = 255;
-        p[1] = 0;
-        p[2] = 0;
-      }
-      p[3] = 255;
-    }
+    WT_RETURN_IF_ERROR(drawBoundaries(ov, labels.labels, Rgb8{255, 0, 0}, true));
     WT_RETURN_IF_ERROR(writeFileBytes(a.get("overlay"), encodePngRGBA(ov)));
-    writeMs += msSince(t0);
+    writeMs += clock.ms();
   }
 
   SegmentationMetrics m;
   double evalMs = 0;
   if (!gts.empty()) {
-    t0 = Clock::now();
+    clock.restart();
     auto mr = evaluateSegmentation(labels, &photo, gts, r);
     if (!mr) return mr.status();
     m = mr.value();
-    evalMs = msSince(t0);
+    evalMs = clock.ms();
   }
 
   const std::string method = a.params.getChoice("method");
@@ -223,7 +181,7 @@ Status runSegment(const Args& a) {
     if (a.has("features")) w.key("features").value(featuresMs);
     w.key("edges").value(edgesMs).key("write").value(writeMs);
     if (!gts.empty()) w.key("eval").value(evalMs);
-    w.key("total").value(msSince(tStart));
+    w.key("total").value(total.ms());
     w.endObject();
 #ifndef __EMSCRIPTEN__
     // Process CPU time of the segmenter (robust when the machine is busy).
@@ -231,7 +189,7 @@ Status runSegment(const Args& a) {
 #else
     (void)segmentCpuMs;
 #endif
-    w.key("peakRssKb").value(peakRssKb());
+    w.key("peakRssKb").value(peakMemoryBytes() / 1024);
     if (!gts.empty()) {
       w.key("eval").beginObject();
       w.key("groundTruths").value(m.numGroundTruths).key("radius").value(r);

@@ -114,7 +114,8 @@ Status runThreshold(const Args& a) {
   report.timings = {{"decode", decodeMs}, {"segment", st.segment}, {"graph", st.graph},
                     {"anneal", annealMs}, {"post", postMs},        {"vector", vectorMs},
                     {"write", writeMs},   {"total", total.ms()}};
-  if (a.has("report")) WT_RETURN_IF_ERROR(writeText(a.get("report"), thresholdReportJson(s, report)));
+  if (a.has("report"))
+    WT_RETURN_IF_ERROR(writeText(a.get("report"), thresholdReportJson(s, report)));
   if (a.has("json")) {
     report.assignment = false;
     report.annealMs = annealMs;

@@ -1,13 +1,12 @@
 // cmd_trace.cpp - `wholetone trace BITMAP -o out.svg`: trace any black and
 // white image (PNG/JPEG/... thresholded at 50% grey, or a PBM) with the
 // Selinger 2003 tracer and write SVG, optionally a PNG and the PBM.
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 
 #include "cli.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
+#include "wholetone/core/stopwatch.h"
 #include "wholetone/vector/pbm.h"
 #include "wholetone/vector/raster.h"
 #include "wholetone/vector/svg.h"
@@ -16,24 +15,17 @@
 namespace wt::cli {
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Process CPU time in ms (robust to machine load; for the benchmark).
-double cpuNowMs() { return 1000.0 * double(std::clock()) / CLOCKS_PER_SEC; }
-
 Status runTrace(const Args& a) {
   if (a.positional.size() != 1) return invalidArgument("trace needs exactly one BITMAP");
   if (!a.has("o") && !a.has("png") && !a.has("pbm"))
     return invalidArgument("trace: give -o out.svg (and/or --png FILE, --pbm FILE)");
   const std::string& path = a.positional[0];
-  auto total0 = std::chrono::steady_clock::now();
+  Stopwatch total, clock;
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
   const int64_t maxPixels = int64_t(a.params.get("max-pixels"));
   Bitmap bm;
-  auto tLoad = std::chrono::steady_clock::now();
+  clock.restart();
   if (looksLikePbm(bytes.value())) {
     auto r = decodePbm(bytes.value(), maxPixels);
     if (!r) return Status(r.status().code(), path + ": " + r.status().message());
@@ -45,29 +37,29 @@ Status runTrace(const Args& a) {
     if (!img) return Status(img.status().code(), path + ": " + img.status().message());
     bm = thresholdHalf(img.value().width, img.value().height, img.value().pixels);
   }
-  const double loadMs = msSince(tLoad);
+  const double loadMs = clock.ms();
   if (a.has("pbm")) WT_RETURN_IF_ERROR(writeFileBytes(a.get("pbm"), encodePbm(bm)));
 
   TraceOptions topt = traceOptionsFromParams(a.params);
-  auto t0 = std::chrono::steady_clock::now();
-  const double c0 = cpuNowMs();
+  clock.restart();
+  const double c0 = cpuMs();  // process CPU time: robust to machine load (the benchmark)
   auto tr = traceBitmap(bm, topt);
   if (!tr) return tr.status();
-  const double traceMs = msSince(t0), traceCpuMs = cpuNowMs() - c0;
+  const double traceMs = clock.ms(), traceCpuMs = cpuMs() - c0;
   SvgOptions sopt = svgOptionsFromParams(a.params);
   double svgMs = 0;
   size_t svgBytes = 0;
   if (a.has("o")) {
-    auto t1 = std::chrono::steady_clock::now();
+    clock.restart();
     auto svg = writeSvg(tr.value(), sopt);
     if (!svg) return svg.status();
-    svgMs = msSince(t1);
+    svgMs = clock.ms();
     svgBytes = svg.value().size();
     WT_RETURN_IF_ERROR(writeText(a.get("o"), svg.value()));
   }
   double pngMs = 0;
   if (a.has("png")) {
-    auto t2 = std::chrono::steady_clock::now();
+    clock.restart();
     // The 400-megapixel output cap is checked by the rasteriser.
     auto scaleR = numberOption(a, "scale", 1, 1e-3, 1e4);
     if (!scaleR) return scaleR.status();
@@ -76,7 +68,7 @@ Status runTrace(const Args& a) {
                                              : rasterizeTracing(tr.value(), scale, sopt.fillRule);
     if (!out) return out.status();
     WT_RETURN_IF_ERROR(writeFileBytes(a.get("png"), encodeBitmapPng(out.value())));
-    pngMs = msSince(t2);
+    pngMs = clock.ms();
   }
   if (a.has("json")) {
     const Tracing& t = tr.value();
@@ -92,7 +84,7 @@ Status runTrace(const Args& a) {
     w.key("load").value(loadMs).key("trace").value(traceMs).key("traceCpu").value(traceCpuMs);
     w.key("decompose").value(t.timings.decomposeMs).key("polygon").value(t.timings.polygonMs);
     w.key("smooth").value(t.timings.smoothMs).key("svg").value(svgMs).key("png").value(pngMs);
-    w.key("total").value(msSince(total0));
+    w.key("total").value(total.ms());
     w.endObject();
     w.endObject();
     std::printf("%s\n", w.str().c_str());

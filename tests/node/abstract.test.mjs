@@ -51,13 +51,13 @@ test('abstract: every style renders the photo, PNG = pixels, SVG for rdp/fourier
     assert.ok(r.pixels instanceof Uint8Array && r.pixels.length === 64 * 43 * 4, style);
     assert.deepEqual(pngPixels(Buffer.from(r.png)), r.pixels, `${style}: the PNG holds the pixels`);
     assert.equal(r.report.style, style);
-    assert.ok(r.report.seeds > 0 && r.report.regionsAfterFlattening > 0, JSON.stringify(r.report));
+    assert.ok(r.report.seeds.count > 0 && r.report.regions.afterFlattening > 0, JSON.stringify(r.report));
     assert.ok(r.report.timings.abstract >= 0);
     // Regions stopped early (they own no pixel) are counted; the outline
     // styles grow every region in full.
-    assert.ok(Number.isInteger(r.report.hiddenRegions) && r.report.hiddenRegions >= 0 &&
-      r.report.hiddenRegions <= r.report.regionsBeforeFlattening, JSON.stringify(r.report));
-    if (style === 'rdp' || style === 'fourier') assert.equal(r.report.hiddenRegions, 0);
+    assert.ok(Number.isInteger(r.report.regions.hiddenRegions) && r.report.regions.hiddenRegions >= 0 &&
+      r.report.regions.hiddenRegions <= r.report.regions.beforeFlattening, JSON.stringify(r.report));
+    if (style === 'rdp' || style === 'fourier') assert.equal(r.report.regions.hiddenRegions, 0);
     if (style === 'rdp' || style === 'fourier') {
       assert.match(r.svg, /<svg[^>]*viewBox="0 0 64 43"/);
       assert.match(r.svg, /<path /);
@@ -89,6 +89,29 @@ test('abstract: same result as the native CLI (determinism across targets)', (t)
   assert.equal(r.svg, readFileSync(svg, 'utf8'));
 });
 
+// Wall-clock and process fields differ between runs and hosts.
+function withoutClock(report) {
+  const r = structuredClone(report);
+  delete r.timings;
+  delete r.file;
+  delete r.memory.peakBytes;
+  delete r.lanes;
+  return r;
+}
+
+test('abstract: the CLI and wasm reports are the same JSON (one writer)', () => {
+  for (const [style, extra] of [['modal', []], ['fourier', ['--fourier-coefficients', '5']],
+    ['palette', ['--palette-from', path.join(fixtures, 'small.jpg'), '--k', '3']]]) {
+    const cli = runCli('native', ['abstract', path.join(fixtures, 'small.png'), '--style', style, ...extra,
+      '-o', path.join(tmpdir(), `wt-report-${process.pid}.png`), '--json']);
+    assert.equal(cli.status, 0, cli.stderr.toString());
+    const values = style === 'fourier' ? { 'fourier-coefficients': 5 } : style === 'palette' ? { 'palette-k': 3 } : {};
+    const r = M.abstract(small, style, values, style === 'palette' ? readFileSync(path.join(fixtures, 'small.jpg')) : undefined);
+    assert.deepEqual(withoutClock(r.report), withoutClock(JSON.parse(cli.stdout.toString())), style);
+  }
+  rmSync(path.join(tmpdir(), `wt-report-${process.pid}.png`), { force: true });
+});
+
 test('abstract: growth-threads splits the work, not the result (native threads = wasm lanes)', (t) => {
   // The native CLI grows 3 lanes on threads; wasm runs them one after another.
   // Same picture as one lane, and the same work counters on both targets.
@@ -107,8 +130,8 @@ test('abstract: growth-threads splits the work, not the result (native threads =
   assert.deepEqual(pngPixels(readFileSync(out)), three.pixels);
   assert.deepEqual(three.pixels, one.pixels, 'the lanes do not change the picture');
   assert.equal(three.report.pixelsVisited, rep.pixelsVisited);
-  assert.equal(three.report.hiddenRegions, rep.regions.hiddenRegions);
-  assert.ok(one.report.hiddenRegions > 0, 'the early stop is exercised');
+  assert.equal(three.report.regions.hiddenRegions, rep.regions.hiddenRegions);
+  assert.ok(one.report.regions.hiddenRegions > 0, 'the early stop is exercised');
   assert.ok(three.report.pixelsVisited >= one.report.pixelsVisited, 'lanes stop hidden regions later');
   assert.throws(() => M.abstract(small, 'modal', { 'growth-threads': 0 }),
     (e) => e instanceof Error && /growth-threads/.test(e.message));
@@ -118,7 +141,7 @@ test('abstract: onProgress reports regions grown, in order, ending at the total'
   const calls = [];
   const r = M.abstract(small, 'modal', {}, undefined, (done, total) => calls.push([done, total]));
   assert.ok(calls.length >= 2 && calls.length <= 101, String(calls.length));
-  assert.deepEqual(calls.at(-1), [r.report.seeds, r.report.seeds]);
+  assert.deepEqual(calls.at(-1), [r.report.seeds.count, r.report.seeds.count]);
   for (let i = 1; i < calls.length; ++i) assert.ok(calls[i][0] > calls[i - 1][0]);
   // A throwing callback: its error comes out after the engine returns, as is.
   const oops = new Error('listener failed');
@@ -175,8 +198,8 @@ test('worker: abstract request replies with pixels, PNG, SVG and report; errors 
   // end with every region grown.
   const prog = out.slice(before, -1).filter((m) => m.type === 'abstractProgress');
   assert.ok(prog.length >= 1, 'progress was reported');
-  assert.ok(prog.every((m) => m.id === 0 && m.request === r.id && m.total === r.report.regionsBeforeFlattening));
-  assert.deepEqual([prog.at(-1).done, prog.at(-1).total], [r.report.seeds, r.report.seeds]);
+  assert.ok(prog.every((m) => m.id === 0 && m.request === r.id && m.total === r.report.regions.beforeFlattening));
+  assert.deepEqual([prog.at(-1).done, prog.at(-1).total], [r.report.seeds.count, r.report.seeds.count]);
   assert.equal(r.pixels.byteLength, 64 * 43 * 4);
   assert.ok(r.png instanceof ArrayBuffer && r.png.byteLength > 100);
   assert.match(r.svg, /<path /);
@@ -236,7 +259,7 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
     const one = plain.session.abstract(style, {}, null);
     assert.deepEqual(new Uint8Array(r.pixels), one.pixels, `${style}: the lanes give the one-lane picture`);
     assert.equal(r.svg, one.svg, `${style}: and the same SVG`);
-    assert.equal(r.report.regionsAfterFlattening, one.report.regionsAfterFlattening);
+    assert.equal(r.report.regions.afterFlattening, one.report.regions.afterFlattening);
     const prog = out.slice(before).filter((m) => m.type === 'abstractProgress' && m.request === r.id);
     assert.ok(prog.length >= 1 && prog.at(-1).done === prog.at(-1).total, JSON.stringify(prog.at(-1)));
   }

@@ -113,8 +113,8 @@ export function initAbstractMode(app) {
       showResult();
       app.clearError();
       const rep = r.report;
-      status(`${rep.style}: ${rep.seeds} seeds, ${rep.regionsBeforeFlattening} regions → ` +
-        `${rep.regionsAfterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
+      status(`${rep.style}: ${rep.seeds.count} seeds, ${rep.regions.beforeFlattening} regions → ` +
+        `${rep.regions.afterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
         `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
         `${((performance.now() - started) / 1000).toFixed(2)} s.`);
       showPalette(rep.palette);

@@ -5,21 +5,16 @@
 #include "wholetone/abstract/abstraction.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
+#include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/blur.h"
 
 namespace wt {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 // Gaussian-smoothed copy of the photo (alpha composited over white).
 ImageRGBA8 smoothedCopy(const ImageRGBA8& photo, double sigma) {
@@ -121,21 +116,20 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
             "the rdp and fourier styles need lanes grown for one of them (with their contours)");
 
   Abstraction a;
-  const auto tAll = Clock::now();
-  auto t = Clock::now();
+  Stopwatch all, t;
   LabImage lab = toLab(photo);
-  a.timings.lab = msSince(t);
+  a.timings.lab = t.ms();
 
   // 3.1 Seed placement.
-  t = Clock::now();
+  t.restart();
   auto seeds = placeSeeds(lab, seedParamsFrom(params));
   if (!seeds) return seeds.status();
   a.seeds = seeds.take();
-  a.timings.seeds = msSince(t);
+  a.timings.seeds = t.ms();
 
   // 3.2 Growth, with 3.3 ownership (and, for the shape styles, the section 4
   // contour tracing) streamed region by region.
-  t = Clock::now();
+  t.restart();
   Ownership ownership(photo.width, photo.height);
   // One contour tracer per lane (growOwnedRegions); their shapes are merged
   // back into region id order below.
@@ -172,13 +166,13 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
   // one-lane order (a region's own shapes keep their order).
   std::stable_sort(shapes.begin(), shapes.end(),
                    [](const RegionShape& x, const RegionShape& y) { return x.region < y.region; });
-  a.timings.growth = msSince(t);
+  a.timings.growth = t.ms();
 
   // 3.3 Flattening.
-  t = Clock::now();
+  t.restart();
   const std::vector<int32_t>& owner = ownership.owner();
   a.flat = flattenRegions(owner, photo.width, photo.height);
-  a.timings.flatten = msSince(t);
+  a.timings.flatten = t.ms();
 
   const size_t N = photo.size();
   // Growth: a 16-byte colour + stamp record per (padded) pixel, plus the
@@ -196,24 +190,24 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
   // 3.3 Rendering / section 4 styles.
   switch (style) {
     case AbstractStyle::Modal:
-      t = Clock::now();
+      t.restart();
       a.image = renderModal(photo, a.flat);
-      a.timings.render = msSince(t);
+      a.timings.render = t.ms();
       break;
     case AbstractStyle::BlackWhite:
-      t = Clock::now();
+      t.restart();
       a.image = renderBlackWhite(photo, a.flat, params.get("bw-level"));
-      a.timings.render = msSince(t);
+      a.timings.render = t.ms();
       break;
     case AbstractStyle::Palette:
-      t = Clock::now();
+      t.restart();
       a.palette = *palette;
       a.image = renderPalette(photo, a.flat, palette->colours);
-      a.timings.render = msSince(t);
+      a.timings.render = t.ms();
       break;
     case AbstractStyle::Rdp:
     case AbstractStyle::Fourier: {
-      t = Clock::now();
+      t.restart();
       // Colour of each original region: the mode of its visible (owned)
       // pixels; regions hidden entirely keep the mode of their own pixels.
       std::vector<Rgb8> visible = modalColours(photo, owner, a.regions.numRegions());
@@ -227,15 +221,15 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
         simplifyShapesRdp(a.shapes, params.get("rdp-epsilon"));
       else
         smoothShapesFourier(a.shapes, params.getInt("fourier-coefficients"));
-      a.timings.style = msSince(t);
-      t = Clock::now();
+      a.timings.style = t.ms();
+      t.restart();
       a.background = smoothedCopy(photo, params.get("background-sigma"));
       a.image = renderShapes(a.background, a.shapes);
-      a.timings.render = msSince(t);
+      a.timings.render = t.ms();
       break;
     }
   }
-  a.timings.total = msSince(tAll);
+  a.timings.total = all.ms();
   return a;
 }
 
@@ -291,34 +285,6 @@ Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& 
   if (!regions) return regions.status();
   FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
   return std::move(flat.labels);
-}
-
-// ============================================================================
-// Report pieces (abstract --json and the wasm report)
-// ============================================================================
-
-void writePaletteJson(JsonWriter& w, const PaletteResult& palette) {
-  w.beginObject();
-  w.key("requestedK").value(palette.requestedK);
-  w.key("size").value(int(palette.colours.size()));
-  w.key("distinctColours").value(palette.distinctColours);
-  w.key("colours").beginArray();
-  for (const auto& c : palette.colours) {
-    char hex[8];
-    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", c.r, c.g, c.b);
-    w.value(std::string(hex));
-  }
-  w.endArray().endObject();
-}
-
-void writeStageTimingFields(JsonWriter& w, const StageTimings& t) {
-  w.key("lab").value(t.lab);
-  w.key("seeds").value(t.seeds);
-  w.key("growth").value(t.growth);
-  w.key("flatten").value(t.flatten);
-  w.key("style").value(t.style);
-  w.key("render").value(t.render);
-  w.key("abstract").value(t.total);
 }
 
 }  // namespace wt

@@ -13,6 +13,7 @@
 #include "wholetone/core/detmath.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/rng.h"
+#include "wholetone/vector/svg.h"
 
 namespace wt {
 
@@ -385,113 +386,15 @@ ImageRGBA8 renderShapes(const ImageRGBA8& background, std::vector<RegionShape> s
   return img;
 }
 
-namespace {
-
-std::string base64(const std::vector<uint8_t>& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    uint32_t v = (uint32_t(in[i]) << 16) | (uint32_t(in[i + 1]) << 8) | in[i + 2];
-    out += t[v >> 18];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += t[v & 63];
-  }
-  if (i < in.size()) {
-    uint32_t v = uint32_t(in[i]) << 16;
-    if (i + 1 < in.size()) v |= uint32_t(in[i + 1]) << 8;
-    out += t[v >> 18];
-    out += t[(v >> 12) & 63];
-    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
-
-void appendNumber(std::string& s, double v) {
-  char buf[32];
-  double r = std::round(v * 100.0) / 100.0;
-  if (r == 0) r = 0;  // no "-0"
-  std::snprintf(buf, sizeof buf, "%.2f", r);
-  std::string t = buf;
-  while (!t.empty() && t.back() == '0') t.pop_back();
-  if (!t.empty() && t.back() == '.') t.pop_back();
-  s += t;
-}
-
-// Box-filtered downscale by an integer factor (for the embedded background).
-ImageRGBA8 downscale(const ImageRGBA8& img, int f) {
-  ImageRGBA8 out;
-  out.width = (img.width + f - 1) / f;
-  out.height = (img.height + f - 1) / f;
-  out.pixels.assign(out.size() * 4, 255);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      int acc[3] = {0, 0, 0}, n = 0;
-      for (int yy = y * f; yy < std::min(img.height, y * f + f); ++yy)
-        for (int xx = x * f; xx < std::min(img.width, x * f + f); ++xx) {
-          const uint8_t* p = &img.pixels[(size_t(yy) * img.width + xx) * 4];
-          acc[0] += p[0];
-          acc[1] += p[1];
-          acc[2] += p[2];
-          ++n;
-        }
-      for (int c = 0; c < 3; ++c)
-        out.pixels[(size_t(y) * out.width + x) * 4 + c] = uint8_t((acc[c] + n / 2) / n);
-    }
-  return out;
-}
-
-}  // namespace
-
 std::string shapesToSvg(int width, int height, std::vector<RegionShape> shapes,
                         const ImageRGBA8& background, Rgb8 fallback, int backgroundScale) {
   sortLargestFirst(shapes);
-  std::string s;
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" "
-                "xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" "
-                "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
-                width, height, width, height);
-  s += buf;
-  std::snprintf(buf, sizeof buf,
-                "<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" fill=\"#%02x%02x%02x\"/>\n",
-                width, height, fallback.r, fallback.g, fallback.b);
-  s += buf;
-  if (background.width > 0 && background.height > 0) {
-    ImageRGBA8 small = downscale(background, std::max(1, backgroundScale));
-    std::snprintf(buf, sizeof buf,
-                  "<image x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" "
-                  "preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,",
-                  width, height);
-    s += buf;
-    s += base64(encodePngRGBA(small));
-    s += "\"/>\n";
+  std::vector<SvgFill> fills(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    fills[i].colour = shapes[i].colour;
+    for (auto& c : shapes[i].contours) fills[i].contours.push_back(std::move(c.points));
   }
-  for (const auto& sh : shapes) {
-    std::snprintf(buf, sizeof buf, "<path fill=\"#%02x%02x%02x\" fill-rule=\"evenodd\" d=\"",
-                  sh.colour.r, sh.colour.g, sh.colour.b);
-    s += buf;
-    bool firstContour = true;
-    for (const auto& c : sh.contours) {
-      if (!firstContour) s += ' ';
-      firstContour = false;
-      for (size_t i = 0; i < c.points.size(); ++i) {
-        s += i == 0 ? "M" : (i == 1 ? " L" : " ");
-        appendNumber(s, c.points[i].x);
-        s += ' ';
-        appendNumber(s, c.points[i].y);
-      }
-      s += "Z";
-    }
-    s += "\"/>\n";
-  }
-  s += "</svg>\n";
-  return s;
+  return writeFillsSvg(width, height, fills, background, backgroundScale, fallback);
 }
 
 // ============================================================================

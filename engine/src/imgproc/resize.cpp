@@ -104,4 +104,28 @@ void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH)
   }
 }
 
+ImageRGBA8 downscaleBox(const ImageRGBA8& img, int f) {
+  if (f < 1) f = 1;
+  ImageRGBA8 out;
+  out.width = (img.width + f - 1) / f;
+  out.height = (img.height + f - 1) / f;
+  out.pixels.assign(out.size() * 4, 255);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      int acc[3] = {0, 0, 0}, n = 0;
+      for (int yy = y * f; yy < std::min(img.height, y * f + f); ++yy)
+        for (int xx = x * f; xx < std::min(img.width, x * f + f); ++xx) {
+          const uint8_t* p = &img.pixels[(size_t(yy) * size_t(img.width) + size_t(xx)) * 4];
+          acc[0] += p[0];
+          acc[1] += p[1];
+          acc[2] += p[2];
+          ++n;
+        }
+      for (int c = 0; c < 3; ++c)
+        out.pixels[(size_t(y) * size_t(out.width) + size_t(x)) * 4 + size_t(c)] =
+            uint8_t((acc[c] + n / 2) / n);
+    }
+  return out;
+}
+
 }  // namespace wt

@@ -3,7 +3,6 @@
 #include "wholetone/segment/segment.h"
 
 #include <algorithm>
-#include <chrono>
 #include <string>
 #include <vector>
 
@@ -11,6 +10,7 @@
 #include "wholetone/abstract/abstraction.h"
 #include "wholetone/core/color.h"
 #include "wholetone/core/detmath.h"
+#include "wholetone/core/stopwatch.h"
 
 namespace wt {
 
@@ -214,7 +214,7 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
     if (method == row.method) run = row.run;
   if (!run) return invalidArgument("segmenter '" + method + "' is not available in this build");
 
-  const auto t0 = std::chrono::steady_clock::now();
+  Stopwatch clock;
   LabelImage out;
   if (isFlat(photo)) {
     // A flat image is one region whatever the method (contract of segment.h).
@@ -228,9 +228,7 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
   }
   relabelConnected(out);
   WT_RETURN_IF_ERROR(checkRegionLimit(out.numRegions, params, "the " + method + " segmentation"));
-  if (stats)
-    stats->milliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) stats->milliseconds = clock.ms();
   return out;
 }
 

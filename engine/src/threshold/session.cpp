@@ -5,9 +5,10 @@
 
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
+#include "wholetone/imgproc/overlay.h"
 #include "wholetone/segment/segment.h"
-#include "wholetone/threshold/report.h"
 #include "wholetone/threshold/energy.h"
+#include "wholetone/threshold/report.h"
 #include "wholetone/vector/raster.h"
 
 namespace wt {
@@ -181,7 +182,8 @@ Status Session::segment() {
     auto split = splitByFeatures(labels, features_);
     if (!split) return split.status();
     labels = split.take();
-    WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
+    WT_RETURN_IF_ERROR(
+        checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
   }
   auto graph = buildRegionGraph(labels, photo_, hasFeatures() ? &features_ : nullptr);
   if (!graph) return graph.status();
@@ -272,7 +274,8 @@ Status Session::setFixes(const std::vector<FixRequest>& list, const std::string&
       if (region >= graph_.numRegions)
         return invalidArgument(where + ": region " + std::to_string(region) + " is outside 0.." +
                                std::to_string(graph_.numRegions - 1));
-      const BBox& bb = graph_.bbox[size_t(region)];  // its first pixel in raster order stands for it
+      const BBox& bb =
+          graph_.bbox[size_t(region)];  // its first pixel in raster order stands for it
       bool found = false;
       for (int y = bb.y0; y < bb.y1 && !found; ++y)
         for (int x = bb.x0; x < bb.x1 && !found; ++x)
@@ -389,21 +392,7 @@ Result<std::string> Session::exportSvg() const {
 void Session::renderSegments(ImageRGBA8& out) const {
   if (!isSegmented()) return;
   out = photo_;
-  const int w = labels_.width, h = labels_.height;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      size_t i = size_t(y) * size_t(w) + size_t(x);
-      int32_t l = labels_.labels[i];
-      bool edge = (x + 1 < w && labels_.labels[i + 1] != l) ||
-                  (y + 1 < h && labels_.labels[i + size_t(w)] != l);
-      uint8_t* p = &out.pixels[4 * i];
-      if (edge) {
-        p[0] = 230;
-        p[1] = 20;
-        p[2] = 20;
-      }
-      p[3] = 255;
-    }
+  drawBoundaries(out, labels_.labels, Rgb8{230, 20, 20}, true);
 }
 
 void Session::renderMeanColours(ImageRGBA8& out) const {

@@ -1,8 +1,11 @@
-// svg.cpp - compact SVG writer for traced outlines; see svg.h.
+// svg.cpp - the compact SVG writer (traced outlines, coloured polygons); see svg.h.
 #include "wholetone/vector/svg.h"
 
 #include <cmath>
 #include <cstdio>
+
+#include "wholetone/core/image_io.h"
+#include "wholetone/imgproc/resize.h"
 
 namespace wt {
 
@@ -98,6 +101,41 @@ void appendOutline(PathData& pd, const Outline& o) {
   if (o.closed) pd.close();
 }
 
+std::string base64(const std::vector<uint8_t>& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    uint32_t v = (uint32_t(in[i]) << 16) | (uint32_t(in[i + 1]) << 8) | in[i + 2];
+    out += t[v >> 18];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += t[v & 63];
+  }
+  if (i < in.size()) {
+    uint32_t v = uint32_t(in[i]) << 16;
+    if (i + 1 < in.size()) v |= uint32_t(in[i + 1]) << 8;
+    out += t[v >> 18];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string hexColour(Rgb8 c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
+  return buf;
+}
+
+// The document's opening: the XML declaration and "<svg xmlns=..."; the
+// caller adds the size attributes and ">".
+void openSvg(std::string& s) {
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"";
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -133,7 +171,7 @@ Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
   }
   std::string s;
   s.reserve(size_t(tr.segmentCount()) * 24 + 512);
-  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"";
+  openSvg(s);
   if (opt.physicalWidthMm > 0 && tr.width > 0) {
     double h = opt.physicalWidthMm * tr.height / tr.width;
     s += " width=\"" + fmt(opt.physicalWidthMm) + "mm\" height=\"" + fmt(h) + "mm\"";
@@ -177,6 +215,37 @@ Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
     s += "\"/>\n</g>\n";
   }
   s += "</svg>\n";
+  return s;
+}
+
+std::string writeFillsSvg(int width, int height, const std::vector<SvgFill>& fills,
+                          const ImageRGBA8& background, int backgroundScale, Rgb8 fallback) {
+  std::string s;
+  openSvg(s);
+  const std::string w = std::to_string(width), h = std::to_string(height);
+  s += " xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" + w + "\" height=\"" + h +
+       "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
+  s += "<rect width=\"" + w + "\" height=\"" + h + "\" fill=\"" + hexColour(fallback) + "\"/>\n";
+  if (background.width > 0 && background.height > 0) {
+    const ImageRGBA8 small = downscaleBox(background, backgroundScale < 1 ? 1 : backgroundScale);
+    s += "<image width=\"" + w + "\" height=\"" + h +
+         "\" preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,";
+    s += base64(encodePngRGBA(small));
+    s += "\"/>\n";
+  }
+  s += "<g transform=\"scale(.1)\" fill-rule=\"evenodd\">\n";
+  for (const SvgFill& f : fills) {
+    s += "<path fill=\"" + hexColour(f.colour) + "\" d=\"";
+    PathData pd(s);
+    for (const auto& c : f.contours) {
+      if (c.size() < 2) continue;
+      pd.moveTo(tenth(c[0].x), tenthY(c[0].y));
+      for (size_t i = 1; i < c.size(); ++i) pd.lineTo(tenth(c[i].x), tenthY(c[i].y));
+      pd.close();
+    }
+    s += "\"/>\n";
+  }
+  s += "</g>\n</svg>\n";
   return s;
 }
 

@@ -3,18 +3,15 @@
 #include "wholetone/vector/trace.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
 
+#include "wholetone/core/stopwatch.h"
+
 namespace wt {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 inline double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 inline Point2 lerp(const Point2& a, const Point2& b, double t) {
@@ -1111,21 +1108,20 @@ Outline fitLatticePath(const std::vector<IPoint>& pts, bool closed, const TraceO
 
 Result<Tracing> traceBitmap(const Bitmap& bm, const TraceOptions& o) {
   WT_RETURN_IF_ERROR(validateTraceOptions(o));
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch clock;
   auto paths = decomposePaths(bm, o.turdSize, o.turnPolicy);
   if (!paths) return paths.status();
   Tracing tr;
   tr.width = bm.width;
   tr.height = bm.height;
-  tr.timings.decomposeMs = msSince(t0);
-  auto t1 = std::chrono::steady_clock::now();
+  tr.timings.decomposeMs = clock.lap();
   tr.paths.resize(paths.value().size());
   double polyMs = 0;
   PolyWork ws;
   std::vector<IPoint> rev;
   for (size_t i = 0; i < paths.value().size(); ++i) {
     const LatticePath& lp = paths.value()[i];
-    auto ta = std::chrono::steady_clock::now();
+    Stopwatch polyClock;
     // Stages 2.2 to 2.4 depend on the direction a path is walked and on
     // where it starts (the straightness test looks forward from each point,
     // the polygon and curve optimisations start at a fixed point). They run
@@ -1143,7 +1139,7 @@ Result<Tracing> traceBitmap(const Bitmap& bm, const TraceOptions& o) {
     }
     std::vector<int> poly = optimalPolygonWs(*pts, true, ws);
     std::vector<Point2> v = adjustVerticesWs(*pts, true, poly, ws.sums);
-    polyMs += msSince(ta);
+    polyMs += polyClock.ms();
     if (lp.hole) std::reverse(v.begin(), v.end());
     if (v.size() > 1) std::rotate(v.begin(), v.begin() + 1, v.end());
     Outline sm = smoothPolygon(v, true, o.alphaMax);
@@ -1152,7 +1148,7 @@ Result<Tracing> traceBitmap(const Bitmap& bm, const TraceOptions& o) {
     tr.paths[i].parent = lp.parent;
   }
   tr.timings.polygonMs = polyMs;
-  tr.timings.smoothMs = msSince(t1) - polyMs;
+  tr.timings.smoothMs = clock.ms() - polyMs;
   return tr;
 }
 

@@ -110,7 +110,7 @@ TEST_CASE("4: SVG output is minimal, well formed and self-contained", "[regiongr
   REQUIRE(red != std::string::npos);
   REQUIRE(blue != std::string::npos);
   CHECK(red < blue);
-  CHECK(svg.find("d=\"M2 2 L4 2 4 4 2 4Z\"") != std::string::npos);
+  CHECK(svg.find("d=\"M20 20l20 0 0 20-20 0z\"") != std::string::npos);  // tenths, relative
   // Balanced angle brackets and quotes.
   CHECK(std::count(svg.begin(), svg.end(), '<') == std::count(svg.begin(), svg.end(), '>'));
   CHECK(std::count(svg.begin(), svg.end(), '"') % 2 == 0);

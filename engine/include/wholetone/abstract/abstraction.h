@@ -44,7 +44,6 @@
 #include "wholetone/abstract/seeds.h"
 #include "wholetone/abstract/styles.h"
 #include "wholetone/core/image.h"
-#include "wholetone/core/json.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 
@@ -98,14 +97,6 @@ Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamS
 
 SeedParams seedParamsFrom(const ParamSet& params);
 GrowthParams growthParamsFrom(const ParamSet& params);
-
-// Report pieces shared by `abstract --json` and the wasm report, so the two
-// can never disagree: the palette object {"requestedK","size",
-// "distinctColours","colours":["#rrggbb"...]} (written as the value of the
-// current key), and the per-stage timing fields lab..abstract (written into
-// the currently open object).
-void writePaletteJson(JsonWriter& w, const PaletteResult& palette);
-void writeStageTimingFields(JsonWriter& w, const StageTimings& t);
 
 // Segmenter entry point for segment(): seeds, growth, ownership, flattening.
 Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& params);

@@ -19,12 +19,12 @@
 #include "wholetone/core/color.h"
 #include "wholetone/core/image.h"
 #include "wholetone/core/status.h"
+#include "wholetone/vector/trace.h"
 
 namespace wt {
 
-struct PointF {
-  double x = 0, y = 0;
-};
+// A point in pixel coordinates: the tracer's type (vector/trace.h).
+using PointF = Point2;
 // A closed polygon in pixel-corner coordinates (pixel (x,y) is the unit square
 // [x,x+1]x[y,y+1]); the last point is not repeated.
 struct Contour {
@@ -94,12 +94,11 @@ void smoothShapesFourier(std::vector<RegionShape>& shapes, int coefficients);
 // (unsimplified) contours reproduce each region's pixels exactly.
 ImageRGBA8 renderShapes(const ImageRGBA8& background, std::vector<RegionShape> shapes);
 
-// A minimal standalone SVG 1.1: a background image (a PNG of the smoothed copy,
-// embedded as a data: URI at 1/scale resolution; viewers interpolate it) and one
-// <path fill-rule="evenodd"> per shape, largest first. No scripts, no external
-// references. A rect of `fallback` colour lies under everything; background
-// may be empty. backgroundScale >= 1 is the downscale factor of the embedded
-// copy (it is smooth, so a factor about its blur sigma loses little).
+// The shapes as a standalone SVG (vector/svg.h writeFillsSvg), largest first:
+// one path per shape (even-odd) over the smoothed copy embedded at
+// 1/backgroundScale resolution (it is smooth, so a factor about its blur
+// sigma loses little) and a rect of `fallback` colour. background may be
+// empty. No scripts, no external references.
 std::string shapesToSvg(int width, int height, std::vector<RegionShape> shapes,
                         const ImageRGBA8& background, Rgb8 fallback, int backgroundScale = 1);
 

@@ -4,6 +4,7 @@
 // downscaling photos (every source pixel contributes by its overlap with the
 // destination pixel); for upscaling it degenerates to nearest-area blending.
 // O(W*H + w*h) time with separable passes, one intermediate buffer.
+// downscaleBox: integer-factor box averaging (see below).
 // Bad input: a target size < 1 or above 65535 per side is InvalidArgument.
 #pragma once
 
@@ -13,6 +14,11 @@
 namespace wt {
 
 Result<ImageRGBA8> resizeArea(const ImageRGBA8& src, int width, int height);
+// Box-filtered downscale by an integer factor f >= 1: each output pixel is
+// the rounded mean RGB of its f x f block (blocks at the right and bottom
+// edges may be smaller), alpha 255; ceil(W/f) x ceil(H/f). Integer
+// arithmetic, O(W*H). Used for embedded previews (the SVG background).
+ImageRGBA8 downscaleBox(const ImageRGBA8& src, int factor);
 // The largest size with the same aspect ratio and at most maxPixels pixels.
 void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH);
 

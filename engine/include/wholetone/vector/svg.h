@@ -1,6 +1,7 @@
-// svg.h - SVG output of a tracing (Selinger 2003 outlines; Xu & Kaplan 2008
-// section 5 "we vectorize the binary image"), with optional edge-line
-// strokes (section 5, edge_lines.h).
+// svg.h - SVG output, the one writer: a tracing (Selinger 2003 outlines; Xu &
+// Kaplan 2008 section 5 "we vectorize the binary image") with optional
+// edge-line strokes (section 5, edge_lines.h), and coloured polygons over an
+// embedded background (the region abstraction's shapes, GI 2020 section 4).
 //
 // The document is self-contained: no external references, no scripts, no
 // styles; well-formed XML. viewBox is the bitmap size in pixels; width and
@@ -20,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "wholetone/core/color.h"
+#include "wholetone/core/image.h"
 #include "wholetone/core/status.h"
 #include "wholetone/vector/trace.h"
 
@@ -47,5 +50,20 @@ SvgOptions svgOptionsFromParams(const ParamSet& params);
 
 Result<std::string> writeSvg(const Tracing& tracing, const SvgOptions& options,
                              const std::vector<StrokedOutline>& strokes = {});
+
+// Coloured polygons (the region abstraction's rdp and fourier shapes,
+// abstract/styles.h): each fill is a set of closed contours (outer boundaries
+// and holes, even-odd; the last point is not repeated) in one colour, drawn
+// in the order given, over a rect of `fallback` colour and, when
+// `background` has pixels, that image embedded as a PNG data URI at 1/scale
+// resolution (box-downscaled; viewers interpolate it). Path data as above:
+// tenths of a pixel under scale(.1), relative commands. Contours of fewer
+// than 2 points are skipped.
+struct SvgFill {
+  Rgb8 colour;
+  std::vector<std::vector<Point2>> contours;
+};
+std::string writeFillsSvg(int width, int height, const std::vector<SvgFill>& fills,
+                          const ImageRGBA8& background, int backgroundScale, Rgb8 fallback);
 
 }  // namespace wt

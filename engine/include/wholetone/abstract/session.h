@@ -1,0 +1,96 @@
+// session.h - the region abstraction (GI 2020, "Image Abstraction through
+// Overlapping Region Growth") as one object for every surface: the CLI's
+// `abstract`, the wasm binding (the page's worker, its lane workers and the
+// embedding API) and the tests. It holds the photo, the parameters (registry
+// group "regiongrowth", plus "growth-threads" and "max-pixels"), the palette
+// style's reference image, and the last result with what is drawn from it
+// (PNG, the shapes' SVG, the regions overlay, the report of abstract/report.h).
+//
+// A run is abstractImage (abstraction.h) on the photo with the parameters:
+// run() grows the regions here (lanes on threads natively, one after another
+// in wasm); growLane() + runFromLanes() split the same run for hosts that grow
+// the lanes elsewhere (the page's lane workers), with the same result. The
+// palette is computed from the reference at each palette-style run (k-means
+// with "palette-k" colours; its time is reported).
+//
+// Bad input: every call returns a Status naming the parameter, image or
+// lane at fault and leaves the session as it was (a failed run keeps the
+// previous result). Image errors are prefixed "photo: " or
+// "reference image: ".
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wholetone/abstract/abstraction.h"
+#include "wholetone/core/image.h"
+#include "wholetone/core/params.h"
+#include "wholetone/core/status.h"
+
+namespace wt {
+
+class AbstractSession {
+ public:
+  // ---- photo and reference ----------------------------------------------------
+  // Encoded bytes, decoded with the "max-pixels" limit.
+  Status loadImage(const uint8_t* bytes, size_t size);
+  // Decoded RGBA (size checked, the same limit).
+  Status setImage(ImageRGBA8 photo);
+  bool hasImage() const { return photo_.width > 0; }
+  const ImageRGBA8& photo() const { return photo_; }
+  // The palette style's reference image, encoded or decoded as above.
+  Status loadReference(const uint8_t* bytes, size_t size);
+  Status setReference(ImageRGBA8 reference);
+  void clearReference() { reference_ = ImageRGBA8(); }
+  bool hasReference() const { return reference_.width > 0; }
+
+  // ---- parameters ------------------------------------------------------------
+  // Registry values over the defaults (and earlier values), all or nothing.
+  Status setParams(const std::vector<std::pair<std::string, double>>& values);
+  Status setParamText(const std::string& name, const std::string& text);
+  const ParamSet& params() const { return params_; }
+  // The "style" parameter.
+  AbstractStyle style() const;
+  Status setStyle(AbstractStyle s);
+
+  // ---- runs ------------------------------------------------------------------
+  // The whole abstraction; `progress` reports regions grown (lanes.h).
+  Status run(const GrowthProgress& progress = nullptr);
+  // One lane of the run's region growth, for a worker of its own (the lane's
+  // regions traced for the rdp and fourier styles); every lane's result goes
+  // to runFromLanes of a session with the same photo and parameters.
+  Result<GrownLane> growLane(int lane, int lanes, const GrowthProgress& progress = nullptr) const;
+  Status runFromLanes(std::vector<GrownLane>& lanes);
+
+  // ---- the last result -----------------------------------------------------------
+  bool hasResult() const { return hasResult_; }
+  const Abstraction& result() const { return result_; }
+  AbstractStyle resultStyle() const { return resultStyle_; }  // the style the result was drawn in
+  double paletteMs() const { return paletteMs_; }
+  // The rendered style as PNG.
+  std::vector<uint8_t> png() const;
+  // The rdp / fourier shapes as a standalone SVG over the embedded smoothed
+  // photo (downscaled by "background-sigma", 1..8); InvalidArgument when the
+  // result is of another style, or there is none.
+  Result<std::string> svg() const;
+  // The photo with the flattened regions' boundaries in white and the seeds
+  // as red 3x3 dots.
+  ImageRGBA8 regionsOverlay() const;
+
+ private:
+  Status decodeInto(const uint8_t* bytes, size_t size, const char* what, ImageRGBA8& out) const;
+  Status checkImage(const ImageRGBA8& img, const char* what) const;
+  Result<PaletteResult> paletteForRun(double& ms) const;
+  Status finish(Result<Abstraction> r, AbstractStyle style, double paletteMs);
+
+  ImageRGBA8 photo_, reference_;
+  ParamSet params_;
+  Abstraction result_;
+  bool hasResult_ = false;
+  AbstractStyle resultStyle_ = AbstractStyle::Modal;
+  double paletteMs_ = 0;
+};
+
+}  // namespace wt

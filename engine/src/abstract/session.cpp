@@ -1,0 +1,150 @@
+// session.cpp - the region abstraction for every surface. See abstract/session.h.
+#include "wholetone/abstract/session.h"
+
+#include <algorithm>
+
+#include "wholetone/core/image_io.h"
+#include "wholetone/core/stopwatch.h"
+#include "wholetone/imgproc/overlay.h"
+
+namespace wt {
+
+Status AbstractSession::checkImage(const ImageRGBA8& img, const char* what) const {
+  const std::string w = what;
+  if (img.width <= 0 || img.height <= 0)
+    return invalidArgument(w + ": width and height must be positive");
+  const int64_t limit = int64_t(params_.get("max-pixels"));
+  if (int64_t(img.width) * img.height > limit)
+    return tooLarge(w + ": " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                    " is above the limit of " + std::to_string(limit) + " pixels");
+  if (img.pixels.size() != img.size() * 4)
+    return invalidArgument(w + ": pixel buffer has " + std::to_string(img.pixels.size()) +
+                           " bytes, expected " + std::to_string(img.size() * 4));
+  return Status::ok();
+}
+
+Status AbstractSession::decodeInto(const uint8_t* bytes, size_t size, const char* what,
+                                   ImageRGBA8& out) const {
+  DecodeLimits limits;
+  limits.maxPixels = int64_t(params_.get("max-pixels"));
+  auto img = decodeImage(bytes, size, limits);
+  if (!img) return Status(img.status().code(), std::string(what) + ": " + img.status().message());
+  out = img.take();
+  return Status::ok();
+}
+
+Status AbstractSession::loadImage(const uint8_t* bytes, size_t size) {
+  return decodeInto(bytes, size, "photo", photo_);
+}
+
+Status AbstractSession::setImage(ImageRGBA8 photo) {
+  WT_RETURN_IF_ERROR(checkImage(photo, "photo"));
+  photo_ = std::move(photo);
+  return Status::ok();
+}
+
+Status AbstractSession::loadReference(const uint8_t* bytes, size_t size) {
+  return decodeInto(bytes, size, "reference image", reference_);
+}
+
+Status AbstractSession::setReference(ImageRGBA8 reference) {
+  WT_RETURN_IF_ERROR(checkImage(reference, "reference image"));
+  reference_ = std::move(reference);
+  return Status::ok();
+}
+
+Status AbstractSession::setParams(const std::vector<std::pair<std::string, double>>& values) {
+  ParamSet next = params_;
+  for (const auto& kv : values) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
+  params_ = next;
+  return Status::ok();
+}
+
+Status AbstractSession::setParamText(const std::string& name, const std::string& text) {
+  ParamSet next = params_;
+  WT_RETURN_IF_ERROR(next.setFromString(name, text));
+  params_ = next;
+  return Status::ok();
+}
+
+AbstractStyle AbstractSession::style() const {
+  auto s = parseAbstractStyle(params_.getChoice("style"));
+  return s ? s.value() : AbstractStyle::Modal;
+}
+
+Status AbstractSession::setStyle(AbstractStyle s) {
+  return setParamText("style", abstractStyleName(s));
+}
+
+// The palette style's k-means palette of the reference ("palette-k"
+// colours); an empty palette for the other styles.
+Result<PaletteResult> AbstractSession::paletteForRun(double& ms) const {
+  ms = 0;
+  if (style() != AbstractStyle::Palette) return PaletteResult();
+  if (!hasReference()) return invalidArgument("the palette style needs a reference image");
+  Stopwatch clock;
+  auto p = paletteFromImage(reference_, params_.getInt("palette-k"));
+  ms = clock.ms();
+  return p;
+}
+
+Status AbstractSession::finish(Result<Abstraction> r, AbstractStyle style, double paletteMs) {
+  if (!r) return r.status();
+  result_ = r.take();
+  hasResult_ = true;
+  resultStyle_ = style;
+  paletteMs_ = paletteMs;
+  return Status::ok();
+}
+
+Status AbstractSession::run(const GrowthProgress& progress) {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  double ms = 0;
+  auto palette = paletteForRun(ms);
+  if (!palette) return palette.status();
+  const AbstractStyle s = style();
+  return finish(abstractImage(photo_, params_, &s, &palette.value(), progress), s, ms);
+}
+
+Result<GrownLane> AbstractSession::growLane(int lane, int lanes,
+                                            const GrowthProgress& progress) const {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  const AbstractStyle s = style();
+  return growAbstractionLane(photo_, params_, lane, lanes, progress, &s);
+}
+
+Status AbstractSession::runFromLanes(std::vector<GrownLane>& lanes) {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  double ms = 0;
+  auto palette = paletteForRun(ms);
+  if (!palette) return palette.status();
+  const AbstractStyle s = style();
+  return finish(abstractImageFromLanes(photo_, params_, &s, &palette.value(), lanes), s, ms);
+}
+
+std::vector<uint8_t> AbstractSession::png() const {
+  return hasResult_ ? encodePngRGBA(result_.image) : std::vector<uint8_t>();
+}
+
+Result<std::string> AbstractSession::svg() const {
+  if (!hasResult_) return invalidArgument("nothing to export: no abstraction yet");
+  const AbstractStyle s = resultStyle_;
+  if (s != AbstractStyle::Rdp && s != AbstractStyle::Fourier)
+    return invalidArgument("SVG needs the rdp or fourier style (the shapes are polygons)");
+  // The background is smooth: embedding it at 1/sigma of the size loses little.
+  const int scale = std::max(1, std::min(8, int(params_.get("background-sigma"))));
+  return shapesToSvg(result_.image.width, result_.image.height, result_.shapes, result_.background,
+                     Rgb8{255, 255, 255}, scale);
+}
+
+ImageRGBA8 AbstractSession::regionsOverlay() const {
+  ImageRGBA8 img = photo_;
+  if (!hasResult_) return img;
+  drawBoundaries(img, result_.flat.labels.labels, Rgb8{255, 255, 255}, false);
+  std::vector<std::pair<int, int>> seeds;
+  for (const auto& s : result_.seeds.seeds) seeds.emplace_back(s.x, s.y);
+  drawDots(img, seeds, 1, Rgb8{255, 0, 0});
+  return img;
+}
+
+}  // namespace wt
