@@ -144,9 +144,7 @@ val progressToJs(const wt::Progress& p) {
   o.set("visits", double(p.visits));
   o.set("sinceBest", double(p.sinceBest));
   o.set("run", p.run);
-  o.set("phase", p.phase == wt::AnnealPhase::Anneal   ? "anneal"
-                 : p.phase == wt::AnnealPhase::Polish ? "polish"
-                                                      : "done");
+  o.set("phase", std::string(wt::annealPhaseName(p.phase)));
   o.set("done", p.done);
   return o;
 }
@@ -570,7 +568,7 @@ class SessionJs {
       val o = val::object();
       o.set("x", f.x);
       o.set("y", f.y);
-      o.set("value", f.value == wt::FixValue::Black ? "black" : "white");
+      o.set("value", std::string(wt::fixValueName(f.value)));
       a.call<void>("push", o);
     }
     return a;

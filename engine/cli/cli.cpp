@@ -27,6 +27,23 @@ bool inGroups(const ParamSpec& s, const std::vector<std::string>& groups) {
 
 }  // namespace
 
+std::vector<std::string> expandGroups(const std::vector<std::string>& groups) {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& g) {
+    if (std::find(out.begin(), out.end(), g) == out.end()) out.push_back(g);
+  };
+  for (const auto& g : groups) {
+    if (g != kSegmenterGroups) {
+      add(g);
+      continue;
+    }
+    add("segment");
+    for (const auto& spec : paramSpecs())
+      if (*spec.methods) add(spec.group);
+  }
+  return out;
+}
+
 Status parseArgs(const Command& cmd, const std::vector<std::string>& argv, Args& out) {
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
@@ -46,7 +63,7 @@ Status parseArgs(const Command& cmd, const std::vector<std::string>& argv, Args&
     auto opt = std::find_if(cmd.options.begin(), cmd.options.end(),
                             [&](const OptionSpec& o) { return o.name == name; });
     const ParamSpec* spec = findParam(name);
-    bool isParam = spec && inGroups(*spec, cmd.paramGroups);
+    bool isParam = spec && inGroups(*spec, expandGroups(cmd.paramGroups));
     if (opt == cmd.options.end() && !isParam)
       return invalidArgument("unknown option '" + a + "' for '" + cmd.name + "' (see wholetone " +
                              cmd.name + " --help)");
@@ -75,7 +92,7 @@ std::string commandHelp(const Command& cmd) {
       h += buf;
     }
   }
-  for (const auto& g : cmd.paramGroups) {
+  for (const auto& g : expandGroups(cmd.paramGroups)) {
     std::string section;
     for (const auto& s : paramSpecs()) {
       if (g != s.group) continue;

@@ -41,9 +41,16 @@ struct Command {
   std::string synopsis;  // "segment IMAGE [options]"
   std::string summary;   // one line
   std::vector<OptionSpec> options;
-  std::vector<std::string> paramGroups;  // registry groups this command accepts
+  // Registry groups this command accepts; kSegmenterGroups stands for
+  // "segment" and every segmenter's own group (the groups of the parameters
+  // with a non-empty `methods` column), so a new segmenter needs no CLI edit.
+  std::vector<std::string> paramGroups;
   std::function<Status(const Args&)> run;
 };
+
+constexpr const char* kSegmenterGroups = "segmenters";
+// Groups with kSegmenterGroups expanded (in registry order).
+std::vector<std::string> expandGroups(const std::vector<std::string>& groups);
 
 std::vector<Command>& commands();
 struct CommandRegistration {

@@ -27,8 +27,7 @@
 namespace wt::cli {
 namespace {
 
-const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",     "slic",
-                                          "quickshift", "regiongrowth", "limits", "threads"};
+const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "threads"};
 
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
@@ -159,9 +158,9 @@ Status runSegment(const Args& a) {
     JsonWriter w;
     w.beginObject().key("method").value(method);
     w.key("params").beginObject();
+    const std::vector<std::string> groups = expandGroups(kGroups);
     for (const auto& s : paramSpecs()) {
-      if (std::find(kGroups.begin(), kGroups.end(), std::string(s.group)) == kGroups.end())
-        continue;
+      if (std::find(groups.begin(), groups.end(), std::string(s.group)) == groups.end()) continue;
       w.key(s.name);
       if (s.type == ParamType::Enum)
         w.value(a.params.getChoice(s.name));

@@ -25,9 +25,8 @@
 namespace wt::cli {
 namespace {
 
-const std::vector<std::string> kGroups = {"segment",    "meanshift",    "fh",     "slic",
-                                          "quickshift", "regiongrowth", "limits", "energy",
-                                          "anneal",     "post",         "trace",  "threads"};
+const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "energy", "anneal",
+                                          "post",           "trace",  "threads"};
 
 // Prefixes a failed status with the file it came from.
 Status inFile(const std::string& path, const Status& s) {

@@ -22,6 +22,15 @@ inline std::string dataDir() {
   return ::stat(d.c_str(), &st) == 0 && S_ISDIR(st.st_mode) ? d : "";
 }
 
+// A w x h integer map (features, ground truths) from raster-order values.
+inline IntImage intImage(int w, int h, std::vector<int32_t> values) {
+  IntImage m;
+  m.width = w;
+  m.height = h;
+  m.values = std::move(values);
+  return m;
+}
+
 // A w x h label image from raster-order ids; numRegions = max id + 1.
 inline LabelImage labelImage(int w, int h, std::vector<int32_t> ids) {
   LabelImage l;

@@ -36,17 +36,14 @@ Status AbstractSession::decodeInto(const uint8_t* bytes, size_t size, const char
 Status AbstractSession::loadImage(const uint8_t* bytes, size_t size) {
   return decodeInto(bytes, size, "photo", photo_);
 }
-
+Status AbstractSession::loadReference(const uint8_t* bytes, size_t size) {
+  return decodeInto(bytes, size, "reference image", reference_);
+}
 Status AbstractSession::setImage(ImageRGBA8 photo) {
   WT_RETURN_IF_ERROR(checkImage(photo, "photo"));
   photo_ = std::move(photo);
   return Status::ok();
 }
-
-Status AbstractSession::loadReference(const uint8_t* bytes, size_t size) {
-  return decodeInto(bytes, size, "reference image", reference_);
-}
-
 Status AbstractSession::setReference(ImageRGBA8 reference) {
   WT_RETURN_IF_ERROR(checkImage(reference, "reference image"));
   reference_ = std::move(reference);
@@ -97,13 +94,22 @@ Status AbstractSession::finish(Result<Abstraction> r, AbstractStyle style, doubl
   return Status::ok();
 }
 
-Status AbstractSession::run(const GrowthProgress& progress) {
+// The run, grown here (lanes == nullptr) or from lanes grown elsewhere.
+Status AbstractSession::runWith(const GrowthProgress& progress, std::vector<GrownLane>* lanes) {
   if (!hasImage()) return invalidArgument("no photo loaded");
   double ms = 0;
   auto palette = paletteForRun(ms);
   if (!palette) return palette.status();
   const AbstractStyle s = style();
-  return finish(abstractImage(photo_, params_, &s, &palette.value(), progress), s, ms);
+  return finish(lanes ? abstractImageFromLanes(photo_, params_, &s, &palette.value(), *lanes)
+                      : abstractImage(photo_, params_, &s, &palette.value(), progress),
+                s, ms);
+}
+
+Status AbstractSession::run(const GrowthProgress& progress) { return runWith(progress, nullptr); }
+
+Status AbstractSession::runFromLanes(std::vector<GrownLane>& lanes) {
+  return runWith(nullptr, &lanes);
 }
 
 Result<GrownLane> AbstractSession::growLane(int lane, int lanes,
@@ -111,15 +117,6 @@ Result<GrownLane> AbstractSession::growLane(int lane, int lanes,
   if (!hasImage()) return invalidArgument("no photo loaded");
   const AbstractStyle s = style();
   return growAbstractionLane(photo_, params_, lane, lanes, progress, &s);
-}
-
-Status AbstractSession::runFromLanes(std::vector<GrownLane>& lanes) {
-  if (!hasImage()) return invalidArgument("no photo loaded");
-  double ms = 0;
-  auto palette = paletteForRun(ms);
-  if (!palette) return palette.status();
-  const AbstractStyle s = style();
-  return finish(abstractImageFromLanes(photo_, params_, &s, &palette.value(), lanes), s, ms);
 }
 
 std::vector<uint8_t> AbstractSession::png() const {

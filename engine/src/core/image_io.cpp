@@ -219,20 +219,24 @@ Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeLim
   return img;
 }
 
-Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& limits) {
+namespace {
+// Reads a file and decodes it with `decode`; decoding messages name the file.
+template <typename T, typename Decode>
+Result<T> loadFile(const std::string& path, const DecodeLimits& limits, Decode decode) {
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
-  auto img = decodeImage(bytes.value().data(), bytes.value().size(), limits);
+  auto img = decode(bytes.value().data(), bytes.value().size(), limits);
   if (!img) return Status(img.status().code(), path + ": " + img.status().message());
   return img;
 }
+}  // namespace
+
+Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& limits) {
+  return loadFile<ImageRGBA8>(path, limits, decodeImage);
+}
 
 Result<IntImage> loadIntImageFile(const std::string& path, const DecodeLimits& limits) {
-  auto bytes = readFileBytes(path);
-  if (!bytes) return bytes.status();
-  auto img = decodeIntImage(bytes.value().data(), bytes.value().size(), limits);
-  if (!img) return Status(img.status().code(), path + ": " + img.status().message());
-  return img;
+  return loadFile<IntImage>(path, limits, decodeIntImage);
 }
 
 Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {

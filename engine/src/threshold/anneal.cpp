@@ -36,6 +36,15 @@ std::string num(double v) {
 
 }  // namespace
 
+const char* annealPhaseName(AnnealPhase p) {
+  switch (p) {
+    case AnnealPhase::Anneal: return "anneal";
+    case AnnealPhase::Polish: return "polish";
+    case AnnealPhase::Done: return "done";
+  }
+  return "done";
+}
+
 Status validateAnnealOptions(const AnnealOptions& o) {
   if (o.subgraph < 1 || o.subgraph > 8)
     return invalidArgument("subgraph = " + std::to_string(o.subgraph) + " is outside 1..8");

@@ -12,17 +12,6 @@ void writeEnergyJson(JsonWriter& w, const EnergyBreakdown& e) {
   w.endObject();
 }
 
-namespace {
-const char* phaseName(AnnealPhase p) {
-  switch (p) {
-    case AnnealPhase::Anneal: return "anneal";
-    case AnnealPhase::Polish: return "polish";
-    case AnnealPhase::Done: return "done";
-  }
-  return "done";
-}
-}  // namespace
-
 std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& opt) {
   const RegionGraph& g = s.graph();
   JsonWriter w;
@@ -44,7 +33,7 @@ std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& 
     writeEnergyJson(w, s.annealer().energy().fromScratch(s.best()));
     w.key("temperature").value(p.temperature).key("temperatureSteps").value(p.steps);
     w.key("visits").value(p.visits).key("runs").value(p.run + 1);
-    w.key("phase").value(phaseName(p.phase)).key("done").value(p.done);
+    w.key("phase").value(annealPhaseName(p.phase)).key("done").value(p.done);
     if (opt.annealMs > 0) {
       const double seconds = opt.annealMs / 1000.0;
       w.key("sweepsPerSec").value(double(p.steps) / seconds);

@@ -124,14 +124,20 @@ Status Session::applyPreset(const std::string& name) {
   return setParams(values);
 }
 
-Status Session::setFeatures(const IntImage& f) {
-  if (!hasImage()) return invalidArgument("load a photo before its feature map");
-  if (f.width != photo_.width || f.height != photo_.height)
-    return invalidArgument("feature map is " + std::to_string(f.width) + "x" +
-                           std::to_string(f.height) + " but the photo is " +
+// A feature or label map must cover the photo pixel for pixel.
+Status Session::checkMap(const IntImage& m, const std::string& what) const {
+  if (!hasImage()) return invalidArgument("load a photo before its " + what);
+  if (m.width != photo_.width || m.height != photo_.height)
+    return invalidArgument(what + " is " + std::to_string(m.width) + "x" +
+                           std::to_string(m.height) + " but the photo is " +
                            std::to_string(photo_.width) + "x" + std::to_string(photo_.height));
-  if (f.values.size() != size_t(f.width) * size_t(f.height))
-    return invalidArgument("feature map has the wrong number of values");
+  if (m.values.size() != size_t(m.width) * size_t(m.height))
+    return invalidArgument(what + " has the wrong number of values");
+  return Status::ok();
+}
+
+Status Session::setFeatures(const IntImage& f) {
+  WT_RETURN_IF_ERROR(checkMap(f, "feature map"));
   features_ = f;
   return Status::ok();
 }
@@ -139,13 +145,7 @@ Status Session::setFeatures(const IntImage& f) {
 void Session::clearFeatures() { features_ = IntImage(); }
 
 Status Session::useLabels(const IntImage& l) {
-  if (!hasImage()) return invalidArgument("load a photo before its label map");
-  if (l.width != photo_.width || l.height != photo_.height)
-    return invalidArgument("label map is " + std::to_string(l.width) + "x" +
-                           std::to_string(l.height) + " but the image is " +
-                           std::to_string(photo_.width) + "x" + std::to_string(photo_.height));
-  if (l.values.size() != size_t(l.width) * size_t(l.height))
-    return invalidArgument("label map has the wrong number of values");
+  WT_RETURN_IF_ERROR(checkMap(l, "label map"));
   for (int32_t v : l.values)
     if (v < 0) return invalidArgument("negative label id");
   givenLabels_ = l;

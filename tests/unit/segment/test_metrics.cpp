@@ -14,13 +14,7 @@ namespace {
 LabelImage seg(int w, int h, std::vector<int32_t> ids) {
   return test::labelImage(w, h, std::move(ids));
 }
-IntImage gt(int w, int h, std::vector<int32_t> v) {
-  IntImage g;
-  g.width = w;
-  g.height = h;
-  g.values = std::move(v);
-  return g;
-}
+IntImage gt(int w, int h, std::vector<int32_t> v) { return test::intImage(w, h, std::move(v)); }
 ImageRGBA8 greys(int w, int h, const std::vector<int>& v) {
   ImageRGBA8 img;
   img.width = w;

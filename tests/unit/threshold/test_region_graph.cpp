@@ -28,14 +28,6 @@ ImageRGBA8 makePhoto(int w, int h, const std::vector<Rgb8>& px) {
   return img;
 }
 
-IntImage makeInts(int w, int h, std::vector<int32_t> v) {
-  IntImage f;
-  f.width = w;
-  f.height = h;
-  f.values = std::move(v);
-  return f;
-}
-
 const RegionEdge* findEdge(const RegionGraph& g, int a, int b) {
   for (const auto& e : g.edges)
     if (e.a == a && e.b == b) return &e;
@@ -166,7 +158,7 @@ TEST_CASE("region graph: bad input is rejected with clear messages", "[graph]") 
     CHECK(r.status().message().find("region id 2 has no pixels") != std::string::npos);
   }
   {
-    IntImage f = makeInts(2, 3, std::vector<int32_t>(6, 0));
+    IntImage f = test::intImage(2, 3, std::vector<int32_t>(6, 0));
     auto r = buildRegionGraph(l, photo, &f);
     REQUIRE_FALSE(r.isOk());
     CHECK(r.status().message().find("feature map is 2x3") != std::string::npos);
@@ -177,7 +169,7 @@ TEST_CASE("region graph: bad input is rejected with clear messages", "[graph]") 
   {
     // Region 0 spans two features: must be split first.
     LabelImage whole = makeLabels(2, 2, {0, 0, 0, 0});
-    IntImage f = makeInts(2, 2, {5, 9, 5, 9});
+    IntImage f = test::intImage(2, 2, {5, 9, 5, 9});
     auto r = buildRegionGraph(whole, photo, &f);
     REQUIRE_FALSE(r.isOk());
     CHECK(r.status().message().find("crosses a feature boundary") != std::string::npos);
@@ -196,7 +188,7 @@ TEST_CASE("splitByFeatures divides regions that cross feature boundaries", "[gra
   // 5 5 9 9
   // 5 5 9 9
   LabelImage whole = makeLabels(4, 4, std::vector<int32_t>(16, 0));
-  IntImage f = makeInts(4, 4, {5, 5, 9, 9, 9, 5, 9, 9, 5, 5, 9, 9, 5, 5, 9, 9});
+  IntImage f = test::intImage(4, 4, {5, 5, 9, 9, 9, 5, 9, 9, 5, 5, 9, 9, 5, 5, 9, 9});
   auto s = splitByFeatures(whole, f);
   REQUIRE(s.isOk());
   const LabelImage& split = s.value();
@@ -217,7 +209,7 @@ TEST_CASE("splitByFeatures divides regions that cross feature boundaries", "[gra
   CHECK(findEdge(g, 1, 2) == nullptr);
   // Existing region boundaries are kept: two regions, one feature each side.
   LabelImage two = makeLabels(4, 4, {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1});
-  IntImage halves = makeInts(4, 4, {3, 3, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4});
+  IntImage halves = test::intImage(4, 4, {3, 3, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4});
   auto s2 = splitByFeatures(two, halves).take();
   CHECK(s2.numRegions == 4);
   CHECK(s2.labels == std::vector<int32_t>{0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3});

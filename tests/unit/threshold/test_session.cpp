@@ -276,7 +276,7 @@ TEST_CASE("session: given labels replace the segmenter and are relabelled 4-conn
   CHECK(s.graph().numRegions == 16);  // 4 x 4 blocks, each its own 4-connected region
   IntImage small = l;
   small.width = 10;
-  CHECK(s.useLabels(small).message() == "label map is 10x43 but the image is 64x43");
+  CHECK(s.useLabels(small).message() == "label map is 10x43 but the photo is 64x43");
   l.values[5] = -1;
   CHECK(s.useLabels(l).message() == "negative label id");
   s.clearLabels();

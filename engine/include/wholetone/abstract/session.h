@@ -83,6 +83,7 @@ class AbstractSession {
   Status decodeInto(const uint8_t* bytes, size_t size, const char* what, ImageRGBA8& out) const;
   Status checkImage(const ImageRGBA8& img, const char* what) const;
   Result<PaletteResult> paletteForRun(double& ms) const;
+  Status runWith(const GrowthProgress& progress, std::vector<GrownLane>* lanes);
   Status finish(Result<Abstraction> r, AbstractStyle style, double paletteMs);
 
   ImageRGBA8 photo_, reference_;

@@ -80,9 +80,9 @@
 // marks "live" in group "anneal": subgraph size, cooling, patience, random
 // proposals, reheat, temperature unit, restarts and the work bound (the
 // current run's schedule is planned again from them); the others (seed,
-// algorithm, initial temperature) need a new run (init or restart). fix(region, Black|White|Free) pins a region
-// (in the current and the best assignment); fixed regions never flip.
-// restart(seed) starts over with a new random assignment.
+// algorithm, initial temperature) need a new run (init or restart). fix(region, Black|White|Free)
+// pins a region (in the current and the best assignment); fixed regions never flip. restart(seed)
+// starts over with a new random assignment.
 //
 // Determinism: only wt::Pcg32 and det::exp; same graph, parameters and seed
 // give the identical assignment natively and in wasm.
@@ -131,6 +131,7 @@ double nominalSweeps(const AnnealOptions& o);
 Result<AnnealOptions> annealOptionsFrom(const ParamSet& params);
 
 enum class AnnealPhase { Anneal = 0, Polish = 1, Done = 2 };
+const char* annealPhaseName(AnnealPhase p);  // "anneal", "polish", "done"
 
 struct Progress {
   double temperature = 0;  // in the chosen unit

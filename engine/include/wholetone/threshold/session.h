@@ -143,6 +143,7 @@ class Session {
 
  private:
   Status requireSegmented() const;
+  Status checkMap(const IntImage& m, const std::string& what) const;
   Status startOptimisation();
   Status applyChanges(const std::vector<std::string>& names);
   void dropSegmentation();
