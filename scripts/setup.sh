@@ -10,7 +10,8 @@ pkgs=(cmake g++ make emscripten catch2 libstb-dev nodejs)
 if [ "$mode" = test ]; then
   # chromium: browser tests; librsvg2-bin: independent SVG renderer for the
   # tracer fidelity tests; clang + libclang-rt-14-dev: libFuzzer targets.
-  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev)
+  # time: CPU seconds of CLI runs in tests/node/bad-input.test.mjs.
+  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev time)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

@@ -3,7 +3,7 @@
 // that are NaN, Inf, negative, huge, empty or of the wrong type, for
 // `info`, `segment`, `threshold`, `trace` and `abstract`. Each case either
 // succeeds with a documented result or exits with status 2 and one line on
-// stderr; either way within 5 s. Runs on the native CLI, the wasm CLI, and
+// stderr; either way within 5 CPU seconds (10 for the wasm CLI, 15 under ASan). Runs on the native CLI, the wasm CLI, and
 // (when build/asan exists, as in `npm test`) the ASan+UBSan CLI, which must
 // print no sanitizer report. The generated files come from
 // tests/data/bad/generate.sh.
@@ -156,7 +156,9 @@ writeFileSync(out('fix-nan.json'), '[{"x": NaN, "y": 0, "value": 1}]');
 export const corpusSize = imageCases.length + argCases.length;
 
 function check(kind, name, args, expect) {
-  const limit = kind === 'asan' ? 15 : 5;  // CPU seconds; ASan+UBSan is ~3x slower
+  // CPU seconds; ASan+UBSan is ~3x slower, the wasm CLI ~1.3x plus V8's
+  // up-front optimising compile of every function it calls (wasm/cli-pre.js).
+  const limit = kind === 'asan' ? 15 : kind === 'wasm' ? 10 : 5;
   const r = run(kind, args);
   const err = r.stderr.toString();
   const where = `${kind}: ${name}: status ${r.status} ${r.signal ?? ''} ${err.slice(0, 500)}`;
