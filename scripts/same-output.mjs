@@ -11,10 +11,17 @@
 // (scripts/build.sh native, and wasm for --wasm). Then every case below runs
 // with both CLIs: PNG, SVG, CSV and label files must be equal byte for byte,
 // JSON equal after removing wall-clock fields (timings, memory, rates).
+// Two kinds of intended change are told apart from real differences:
+//  - "extended": a JSON output whose every value of the reference (by key,
+//    recursively; RENAMED lists renamed keys) is unchanged, with new keys
+//    added (a report that gained fields);
+//  - "re-encoded": an SVG whose bytes differ but which rsvg-convert renders
+//    the same (at most 0.1 % of pixels off by more than 16 levels).
 // Photos: tests/data and, where present, ../shared/data.
-// Prints one line per case and "same-output: N same, N differ"; exit 1 on
-// any difference.
+// Prints one line per case and "same-output: N same, N extended, N
+// re-encoded, N differ"; exit 1 on any real difference.
 import { spawnSync } from 'node:child_process';
+import { inflateSync } from 'node:zlib';
 import { createRequire } from 'node:module';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
@@ -147,32 +154,96 @@ function runSide(side, cli, dir) {
   return results;
 }
 
+// Keys renamed on purpose (reference name -> current name).
+const RENAMED = { finalTemperature: 'temperature' };
+// Every value of `ref` is in `cur` (recursively: objects by key, arrays
+// element by element with the same length).
+function extends_(ref, cur) {
+  if (Array.isArray(ref))
+    return Array.isArray(cur) && cur.length === ref.length && ref.every((x, i) => extends_(x, cur[i]));
+  if (ref && typeof ref === 'object') {
+    if (!cur || typeof cur !== 'object' || Array.isArray(cur)) return false;
+    return Object.keys(ref).every((k) => extends_(ref[k], cur[k in cur ? k : RENAMED[k]]));
+  }
+  return JSON.stringify(ref) === JSON.stringify(cur);
+}
+
+// RGBA of an 8-bit RGB/RGBA PNG (rsvg-convert's output).
+function pngPixels(buf) {
+  let off = 8, w = 0, h = 0, ct = 6;
+  const idat = [];
+  while (off < buf.length) {
+    const n = buf.readUInt32BE(off), type = buf.toString('ascii', off + 4, off + 8), d = buf.subarray(off + 8, off + 8 + n);
+    if (type === 'IHDR') { w = d.readUInt32BE(0); h = d.readUInt32BE(4); ct = d[9]; }
+    if (type === 'IDAT') idat.push(d);
+    off += 12 + n;
+  }
+  const bpp = ct === 6 ? 4 : 3, stride = w * bpp, raw = inflateSync(Buffer.concat(idat)), out = Buffer.alloc(h * stride);
+  for (let y = 0; y < h; y++) {
+    const f = raw[y * (stride + 1)];
+    for (let x = 0; x < stride; x++) {
+      const r = raw[y * (stride + 1) + 1 + x], a = x >= bpp ? out[y * stride + x - bpp] : 0;
+      const b = y ? out[(y - 1) * stride + x] : 0, c = x >= bpp && y ? out[(y - 1) * stride + x - bpp] : 0;
+      const pa = Math.abs(b - c), pb = Math.abs(a - c), pc = Math.abs(a + b - 2 * c);
+      out[y * stride + x] = (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
+    }
+  }
+  return { w, h, bpp, out };
+}
+function rendersTheSame(fa, fb) {
+  if (!existsSync('/usr/bin/rsvg-convert')) return false;
+  const pa = fa + '.render.png', pb = fb + '.render.png';
+  if (sh('rsvg-convert', [fa, '-o', pa], { check: false }).status !== 0) return false;
+  if (sh('rsvg-convert', [fb, '-o', pb], { check: false }).status !== 0) return false;
+  const x = pngPixels(readFileSync(pa)), y = pngPixels(readFileSync(pb));
+  if (x.w !== y.w || x.h !== y.h || x.bpp !== y.bpp) return false;
+  let off = 0;
+  for (let i = 0; i < x.out.length; i += x.bpp) {
+    let d = 0;
+    for (let k = 0; k < x.bpp; k++) d = Math.max(d, Math.abs(x.out[i + k] - y.out[i + k]));
+    if (d > 16) off++;
+  }
+  return off <= 0.001 * x.w * x.h;
+}
+
+// [kind, message] per file that is not byte-identical; kind is 'extended',
+// 're-encoded' or 'differ'.
 function compareDirs(a, b) {
   const diffs = [];
   const files = new Set([...readdirSync(a), ...readdirSync(b)]);
   for (const f of [...files].sort()) {
     const fa = path.join(a, f), fb = path.join(b, f);
-    if (!existsSync(fa) || !existsSync(fb)) { diffs.push(`${f}: only in ${existsSync(fa) ? 'ref' : 'current'}`); continue; }
+    if (f.endsWith('.render.png')) continue;
+    if (!existsSync(fa) || !existsSync(fb)) { diffs.push(['differ', `${f}: only in ${existsSync(fa) ? 'ref' : 'current'}`]); continue; }
     const x = readFileSync(fa), y = readFileSync(fb);
     if (x.equals(y)) continue;
     let same = false;
     const tx = x.toString('utf8').trim(), ty = y.toString('utf8').trim();
     if (f.endsWith('.json') || (f === 'stdout.txt' && tx.startsWith('{'))) {
-      try { same = JSON.stringify(stripClock(JSON.parse(tx))) === JSON.stringify(stripClock(JSON.parse(ty))); } catch { same = false; }
+      let jx, jy;
+      try { jx = stripClock(JSON.parse(tx)); jy = stripClock(JSON.parse(ty)); } catch { jx = jy = undefined; }
+      same = jx !== undefined && JSON.stringify(jx) === JSON.stringify(jy);
+      if (!same && jx !== undefined && extends_(jx, jy)) { diffs.push(['extended', `${f} gains keys`]); continue; }
     } else if (f.endsWith('.txt')) {
       same = blankMs(tx) === blankMs(ty);
+    } else if (f.endsWith('.svg') && rendersTheSame(fa, fb)) {
+      diffs.push(['re-encoded', `${f} renders the same`]);
+      continue;
     }
-    if (!same) diffs.push(`${f} differs`);
+    if (!same) diffs.push(['differ', `${f} differs`]);
   }
   return diffs;
 }
 
-let same = 0, differ = 0;
+const counts = { same: 0, extended: 0, 're-encoded': 0, differ: 0 };
 const refOut = runSide('ref', path.join(refNative, 'wholetone'), path.join(work, 'ref'));
 const curOut = runSide('cur', path.join(root, 'build/native/wholetone'), path.join(work, 'cur'));
 for (const [name] of cases) {
   const d = compareDirs(refOut[name], curOut[name]);
-  if (d.length) { differ++; console.log(`DIFFER ${name}: ${d.join('; ')}`); } else { same++; console.log(`same   ${name}`); }
+  const kind = d.some(([k]) => k === 'differ') ? 'differ' : d.some(([k]) => k === 're-encoded') ? 're-encoded'
+    : d.length ? 'extended' : 'same';
+  counts[kind]++;
+  console.log(`${kind.padEnd(10)} ${name}${d.length ? ': ' + d.map(([, m]) => m).join('; ') : ''}`);
 }
 
 // ---- the wasm module: Session (the page's thresholding) and the abstraction ---------
@@ -208,10 +279,20 @@ async function moduleOutputs(dir) {
 if (withWasm) {
   const a = await moduleOutputs(path.join(src, 'web/engine'));
   const b = await moduleOutputs(path.join(root, 'web/engine'));
+  const svgDir = path.join(work, 'wasm-svg');
+  mkdirSync(svgDir, { recursive: true });
   for (const k of Object.keys(a)) {
-    const eq = Buffer.isBuffer(a[k]) ? a[k].equals(b[k]) : a[k] === b[k];
-    if (eq) { same++; console.log(`same   wasm ${k}`); } else { differ++; console.log(`DIFFER wasm ${k}`); }
+    let kind = (Buffer.isBuffer(a[k]) ? a[k].equals(b[k]) : a[k] === b[k]) ? 'same' : 'differ';
+    if (kind === 'differ' && k.endsWith('.svg')) {
+      const fa = path.join(svgDir, 'ref-' + k), fb = path.join(svgDir, 'cur-' + k);
+      writeFileSync(fa, a[k]);
+      writeFileSync(fb, b[k]);
+      if (rendersTheSame(fa, fb)) kind = 're-encoded';
+    }
+    counts[kind]++;
+    console.log(`${kind.padEnd(10)} wasm ${k}`);
   }
 }
-console.log(`same-output: ${same} same, ${differ} differ (reference ${sha.slice(0, 10)})`);
-process.exit(differ ? 1 : 0);
+console.log(`same-output: ${counts.same} same, ${counts.extended} extended, ${counts['re-encoded']} re-encoded, ` +
+  `${counts.differ} differ (reference ${sha.slice(0, 10)})`);
+process.exit(counts.differ ? 1 : 0);
