@@ -40,6 +40,10 @@ add_library(wt_engine STATIC
   # threshold: artistic thresholding (Xu & Kaplan 2008)
   src/threshold/region_graph.cpp
   src/threshold/energy.cpp
+  src/threshold/anneal_options.cpp
+  src/threshold/schedule.cpp
+  src/threshold/moves.cpp
+  src/threshold/polish.cpp
   src/threshold/anneal.cpp
   src/threshold/morphology.cpp
   src/threshold/edge_lines.cpp
