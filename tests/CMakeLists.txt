@@ -35,6 +35,7 @@ add_executable(wt_tests
   unit/threshold/test_region_graph.cpp
   unit/threshold/test_energy.cpp
   unit/threshold/test_anneal.cpp
+  unit/threshold/test_anneal_parts.cpp
   unit/threshold/test_morphology.cpp
   unit/threshold/test_edge_lines.cpp
   unit/threshold/test_session.cpp
