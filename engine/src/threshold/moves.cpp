@@ -13,6 +13,9 @@ namespace {
 
 constexpr int kScanDegree = 24;  // enumerateGray: members above this degree are hubs
 
+// The delta of flipping i without its C_area part, O(1).
+double localPart(const Energy& e, int i) { return e.localDelta(i) + e.groupDelta(i); }
+
 }  // namespace
 
 void Moves::bind(const RegionGraph& g, Energy& e, const int8_t* fixed, Pcg32& rng) {
@@ -192,8 +195,9 @@ bool Moves::sweepVisit(int v, int k, double randomProposal, double temperature, 
   uint32_t code = enumerateGray(m, d);
   const uint32_t ncodes = 1u << m;
   // "We also sometimes choose one of the other combinations".
-  if (ncodes > 2 && randomProposal > 0 && rng_->uniform() < randomProposal) {
-    uint32_t c = 1 + rng_->below(ncodes - 2);
+  Pcg32& rng = *rng_;
+  if (ncodes > 2 && randomProposal > 0 && rng.uniform() < randomProposal) {
+    uint32_t c = 1 + rng.below(ncodes - 2);
     if (c >= code) ++c;
     code = c;
     d = codeDelta_[c];
@@ -202,7 +206,7 @@ bool Moves::sweepVisit(int v, int k, double randomProposal, double temperature, 
   bool accept = d <= 0;
   if (!accept && temperature > 0) {
     double x = -d / (temperature * scale);
-    accept = x > -700 && rng_->uniform() < det::exp(x);
+    accept = x > -700 && rng.uniform() < det::exp(x);
   }
   if (!accept) return false;
   move.size = m;
@@ -239,13 +243,12 @@ bool Moves::improveSubgraph(int v, int k, SubgraphMove& move) {
   return true;
 }
 
-double Moves::localPart(int i) const { return energy_->localDelta(i) + energy_->groupDelta(i); }
-
 // Area-preserving swap (ours): v changes colour together with the free
 // region of the opposite colour that minimises the separable estimate
 // local_v + local_j + C_area shift; the pair is then evaluated exactly.
 bool Moves::improveSwap(int v, int& partner) {
-  if (fixed_[size_t(v)] >= 0) return false;
+  const int8_t* fixed = fixed_;
+  if (fixed[size_t(v)] >= 0) return false;
   const RegionGraph& g = *g_;
   Energy& energy = *energy_;
   const Assignment& b = energy.assignment();
@@ -258,15 +261,15 @@ bool Moves::improveSwap(int v, int& partner) {
   for (int s = 0; s < scan; ++s) {
     int j = start + s;
     if (j >= n) j -= n;
-    if (j == v || fixed_[size_t(j)] >= 0 || b[size_t(j)] == b[size_t(v)]) continue;
+    if (j == v || fixed[size_t(j)] >= 0 || b[size_t(j)] == b[size_t(v)]) continue;
     int64_t aj = b[size_t(j)] ? -g.area[size_t(j)] : g.area[size_t(j)];
-    double score = localPart(j) + energy.areaShiftDelta(av + aj);
+    double score = localPart(energy, j) + energy.areaShiftDelta(av + aj);
     if (score < bestScore) {
       bestScore = score;
       bestJ = j;
     }
   }
-  if (bestJ < 0 || localPart(v) + bestScore >= -kImprove) return false;
+  if (bestJ < 0 || localPart(energy, v) + bestScore >= -kImprove) return false;
   double d1 = energy.delta(v);
   energy.probeFlip(v);
   double d2 = energy.delta(bestJ);
@@ -286,7 +289,8 @@ int64_t Moves::swapCost() const {
 // examined once per scan.
 int Moves::improveComponent(int v, int64_t& cost) {
   cost = 1;
-  if (fixed_[size_t(v)] >= 0 || seen_[size_t(v)] == stamp_) return 0;
+  const int8_t* fixed = fixed_;
+  if (fixed[size_t(v)] >= 0 || seen_[size_t(v)] == stamp_) return 0;
   const RegionGraph& g = *g_;
   Energy& energy = *energy_;
   const Assignment& b = energy.assignment();
@@ -298,7 +302,7 @@ int Moves::improveComponent(int v, int64_t& cost) {
     int u = queue_[size_t(head++)];
     for (int k = g.adjOffset[size_t(u)]; k < g.adjOffset[size_t(u) + 1]; ++k) {
       int w = g.adjNeighbour[size_t(k)];
-      if (seen_[size_t(w)] == stamp_ || fixed_[size_t(w)] >= 0 || b[size_t(w)] != colour) continue;
+      if (seen_[size_t(w)] == stamp_ || fixed[size_t(w)] >= 0 || b[size_t(w)] != colour) continue;
       seen_[size_t(w)] = stamp_;
       queue_[size_t(tail++)] = w;
     }
@@ -317,20 +321,22 @@ int Moves::improveComponent(int v, int64_t& cost) {
 // Complement (ours): every free region changes colour. O(N + E).
 bool Moves::improveComplement() {
   Energy& energy = *energy_;
+  const int8_t* fixed = fixed_;
   const int n = g_->numRegions;
   double d = 0;
   for (int i = 0; i < n; ++i)
-    if (fixed_[size_t(i)] < 0) {
+    if (fixed[size_t(i)] < 0) {
       d += energy.decisionDelta(i);
       energy.probeFlip(i);
     }
   for (int i = 0; i < n; ++i)
-    if (fixed_[size_t(i)] < 0) energy.probeFlip(i);
+    if (fixed[size_t(i)] < 0) energy.probeFlip(i);
   return d < -kImprove;
 }
 
 int Moves::growBall(int v, int limit) {
   const RegionGraph& g = *g_;
+  const int8_t* fixed = fixed_;
   if (++ballStamp_ == 0) {
     std::fill(ballSeen_.begin(), ballSeen_.end(), 0u);
     ballStamp_ = 1;
@@ -342,7 +348,7 @@ int Moves::growBall(int v, int limit) {
     const int u = ball_[size_t(head++)];
     for (int k = g.adjOffset[size_t(u)]; k < g.adjOffset[size_t(u) + 1] && tail < limit; ++k) {
       const int w = g.adjNeighbour[size_t(k)];
-      if (ballSeen_[size_t(w)] == ballStamp_ || fixed_[size_t(w)] >= 0) continue;
+      if (ballSeen_[size_t(w)] == ballStamp_ || fixed[size_t(w)] >= 0) continue;
       ballSeen_[size_t(w)] = ballStamp_;
       ball_[size_t(tail++)] = w;
     }

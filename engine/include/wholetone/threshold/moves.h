@@ -136,8 +136,6 @@ class Moves {
   double checkEnumeration(int v, int k);
 
  private:
-  double localPart(int i) const;  // delta of flipping i without its C_area part
-
   const RegionGraph* g_ = nullptr;
   Energy* energy_ = nullptr;
   const int8_t* fixed_ = nullptr;
