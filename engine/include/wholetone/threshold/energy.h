@@ -273,7 +273,7 @@ class Energy {
   double areaWeight() const { return wArea_; }
   int64_t blackArea() const { return area_.blackArea(); }
   double targetArea() const { return params_.targetArea; }
-  // Optimiser aid (ours, see anneal.h): decisions may use the linearised
+  // Optimiser aid (ours, see schedule.h AreaMultiplier): decisions may use the linearised
   // C_area, slope * (black area change) / WH with slope in [-1, 1] (a
   // Lagrange multiplier for S = T_area), instead of the kinked |S - T|.
   // value(), breakdown() and delta() always stay exact.
