@@ -9,8 +9,9 @@ mode="${1:-test}"
 pkgs=(cmake g++ make emscripten catch2 libstb-dev nodejs)
 if [ "$mode" = test ]; then
   # chromium: browser tests; librsvg2-bin: independent SVG renderer for the
-  # tracer fidelity tests; clang + libclang-rt-14-dev: libFuzzer targets.
-  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev)
+  # tracer fidelity tests; clang + libclang-rt-14-dev: libFuzzer targets;
+  # clang-format: the lint tier (scripts/lint.sh).
+  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev clang-format)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
@@ -23,8 +24,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# npm packages (playwright-core only; no browser download). Reinstall when
-# the lock file changed since the last install.
+# npm packages (devDependencies: playwright-core, prettier, eslint; no
+# browser download). Reinstall when the lock file changed since the last
+# install.
 stamp=node_modules/.wholetone-lock
 if [ ! -f "$stamp" ] || ! cmp -s package-lock.json "$stamp"; then
   echo "setup: npm ci"

@@ -6,6 +6,7 @@
 #   4. Playwright + Debian Chromium against the served page
 #   5. libFuzzer targets, each for a bounded time (WT_FUZZ_SECONDS, default 25),
 #      plus every saved crasher under tests/fuzz/regressions/ (scripts/fuzz.sh)
+#   6. lint: clang-format, prettier, eslint (scripts/lint.sh; one test per tool)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
@@ -69,6 +70,18 @@ count_fuzz() {  # "fuzz: N passed, N failed" (one test per target)
   [ "$f" = 0 ] || broken+=("$2")
 }
 count_fuzz "$log/fuzz.log" "fuzzing"
+
+tier "6. lint (clang-format, prettier, eslint)"
+bash scripts/lint.sh > "$log/lint.log" 2>&1
+grep -E '^lint ' "$log/lint.log" | cut -c1-300
+count_lint() {  # "lint: N passed, N failed" (one test per tool)
+  local line; line=$(grep -E '^lint: [0-9]+ passed, [0-9]+ failed' "$1" | tail -1)
+  if [ -z "$line" ]; then failed=$((failed + 1)); broken+=("$2"); return; fi
+  local p f; p=$(echo "$line" | awk '{print $2}'); f=$(echo "$line" | awk '{print $4}')
+  passed=$((passed + p)); failed=$((failed + f))
+  [ "$f" = 0 ] || broken+=("$2")
+}
+count_lint "$log/lint.log" "lint"
 
 echo
 echo "npm test took $(( $(date +%s) - start )) s; logs in $log/"

@@ -95,8 +95,10 @@ for (const stage of stages) {
         : ['', '', '', '', ''];
       const ratio = p.ms ? (p.compare ?? row.native) / p.ms : undefined;
       console.log([...cells, p.name ?? '-', fmt(p.ms), fmt(ratio)]
-        .map((c, i) => String(c).slice(0, i < 2 ? (i ? 29 : 33) : 12)
-          [i < 2 ? 'padEnd' : 'padStart'](i < 2 ? (i ? 30 : 34) : 12)).join(''));
+        .map((c, i) => {
+          const cut = String(c).slice(0, i < 2 ? (i ? 29 : 33) : 12);
+          return i < 2 ? cut.padEnd(i ? 30 : 34) : cut.padStart(12);
+        }).join(''));
     });
   }
 }

@@ -4,7 +4,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { loadModule, fixtures, nativeCli, runCli } from './support.mjs';
+import { loadModule, fixtures, runCli } from './support.mjs';
 
 const M = await loadModule();
 

@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { loadModule, fixtures } from './support.mjs';
-import { workerHarness, Protocol } from './worker-harness.mjs';
+import { workerHarness } from './worker-harness.mjs';
 import { encodeGreyPng } from './png-encode.mjs';
 
 const M = await loadModule();

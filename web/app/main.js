@@ -2,7 +2,6 @@
 // only through the worker (web/worker/worker.js; protocol in web/protocol.js)
 // and keeps the user's state (photo bytes, changed parameters, fixes) so a
 // crashed worker can be respawned and restored without a reload.
-/* global WholetoneProtocol */
 import { createControl } from './controls.js';
 import { parseSettings, serialiseSettings, hashFromValues, textFromHash } from './settings.js';
 import { createEnergyChart } from './chart.js';

@@ -1,6 +1,6 @@
 // lane-worker.js - a region-growth lane worker (started by worker.js): loads
 // the wasm module and wires messages to createLaneCore in worker-core.js.
-/* global importScripts, createWholetone, createLaneCore */
+/* global createWholetone, createLaneCore */
 const base = self.location.href.replace(/worker\/lane-worker\.js.*$/, '');
 importScripts(base + 'worker/worker-core.js', base + 'engine/wholetone.js');
 

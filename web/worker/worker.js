@@ -1,6 +1,6 @@
 // worker.js - the Web Worker shell: loads the wasm module and wires messages
 // to worker-core.js. No logic lives here.
-/* global importScripts, createWholetone, createWorkerCore, WholetoneProtocol */
+/* global createWholetone, createWorkerCore, WholetoneProtocol */
 const base = self.location.href.replace(/worker\/worker\.js.*$/, '');
 importScripts(base + 'protocol.js', base + 'worker/worker-core.js', base + 'engine/wholetone.js');
 

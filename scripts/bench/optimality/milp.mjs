@@ -109,7 +109,7 @@ export function writeLp(g, scale = 1e6) {
   if (w.area > 0) {
     add('t', w.area / ws);
     const terms = g.regions.map((r, i) => `${num(r.area / wh)} x${i}`).join('\n  + ');
-    cons.push(`t - ${terms.replace(/\n  \+ /g, '\n  - ')} >= ${num(-g.targetArea)}`);
+    cons.push(`t - ${terms.replace(/\n {2}\+ /g, '\n  - ')} >= ${num(-g.targetArea)}`);
     cons.push(`t + ${terms} >= ${num(g.targetArea)}`);
   }
   const nf = g.numFeatures || 0;
@@ -123,7 +123,7 @@ export function writeLp(g, scale = 1e6) {
       add(`s${k}`, -w.group / nf / n / ws);
       binaries.push(`y${k}`);
       const u = m.map((i) => `2 x${i}`).join('\n  + ');
-      cons.push(`s${k} - ${u.replace(/\n  \+ /g, '\n  - ')} - ${2 * n} y${k} <= ${-n}`);
+      cons.push(`s${k} - ${u.replace(/\n {2}\+ /g, '\n  - ')} - ${2 * n} y${k} <= ${-n}`);
       cons.push(`s${k} + ${u} + ${2 * n} y${k} <= ${3 * n}`);
       bounds.push(`0 <= s${k} <= ${n}`);
     });

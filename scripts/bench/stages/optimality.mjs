@@ -6,7 +6,6 @@
 // (ours - optimum) / optimum in % is printed per row and kept in extra.
 // Goal: gap <= 0.1 % on every row. Standalone table:
 //   node scripts/bench/optimality/run.mjs
-import { spawnSync } from 'node:child_process';
 import { mkdirSync, readFileSync, symlinkSync, existsSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
