@@ -30,8 +30,12 @@ if (!ref) {
 }
 
 function sh(cmd, argv, opts = {}) {
-  const r = spawnSync(cmd, argv, { cwd: opts.cwd || root, encoding: 'utf8', maxBuffer: 1 << 28,
-    env: Object.assign({}, process.env, opts.env || {}) });
+  const r = spawnSync(cmd, argv, {
+    cwd: opts.cwd || root,
+    encoding: 'utf8',
+    maxBuffer: 1 << 28,
+    env: Object.assign({}, process.env, opts.env || {}),
+  });
   if (opts.check !== false && r.status !== 0)
     throw new Error(`${cmd} ${argv.join(' ')} failed (${r.status}):\n${(r.stderr || '').slice(-2000)}`);
   return r;
@@ -54,8 +58,19 @@ sh('cmake', ['--build', refNative, '-j' + jobs, '--target', 'wholetone'], { env 
 const refWasm = path.join(src, 'build/wasm');
 if (withWasm) {
   if (!existsSync(path.join(refWasm, 'CMakeCache.txt')))
-    sh('emcmake', ['cmake', '-S', src, '-B', refWasm, '-DCMAKE_BUILD_TYPE=Release',
-      '-DCMAKE_CROSSCOMPILING_EMULATOR=/usr/bin/node'], { env });
+    sh(
+      'emcmake',
+      [
+        'cmake',
+        '-S',
+        src,
+        '-B',
+        refWasm,
+        '-DCMAKE_BUILD_TYPE=Release',
+        '-DCMAKE_CROSSCOMPILING_EMULATOR=/usr/bin/node',
+      ],
+      { env },
+    );
   sh('cmake', ['--build', refWasm, '-j' + jobs, '--target', 'wholetone_wasm'], { env });
 }
 
@@ -66,7 +81,9 @@ const photos = [path.join(fixtures, 'small.png'), path.join(fixtures, 'small.jpg
 if (existsSync(shared))
   for (const f of ['bsds_108005.jpg', 'bsds_42049.jpg', 'bsds_189080.jpg', 'skimage_chelsea.png'])
     if (existsSync(path.join(shared, f))) photos.push(path.join(shared, f));
-const gt = existsSync(path.join(shared, 'bsds_108005_gt1.png')) ? path.join(shared, 'bsds_108005_gt1.png') : null;
+const gt = existsSync(path.join(shared, 'bsds_108005_gt1.png'))
+  ? path.join(shared, 'bsds_108005_gt1.png')
+  : null;
 
 // Each case: [name, args with {out}/{in} placeholders]. {out} is the case's
 // output folder, so every file a case writes is compared.
@@ -74,23 +91,103 @@ const cases = [];
 for (const p of photos) {
   const b = path.basename(p).replace(/\.[^.]+$/, '') + (p.endsWith('.jpg') ? '-jpg' : '');
   for (const m of ['meanshift', 'fh', 'slic', 'slico', 'quickshift', 'regiongrowth'])
-    cases.push([`${b}-segment-${m}`, ['segment', p, '--method', m, '-o', '{out}/labels.png',
-      '--overlay', '{out}/overlay.png', '--json', ...(m === 'regiongrowth' ? ['--growth-budget', '3000'] : [])]]);
+    cases.push([
+      `${b}-segment-${m}`,
+      [
+        'segment',
+        p,
+        '--method',
+        m,
+        '-o',
+        '{out}/labels.png',
+        '--overlay',
+        '{out}/overlay.png',
+        '--json',
+        ...(m === 'regiongrowth' ? ['--growth-budget', '3000'] : []),
+      ],
+    ]);
   for (const seed of [1, 2])
-    cases.push([`${b}-threshold-seed${seed}`, ['threshold', p, '--seed', String(seed), '-o', '{out}/bw.png',
-      '--svg', '{out}/bw.svg', '--report', '{out}/report.json', '--json']]);
-  cases.push([`${b}-threshold-post`, ['threshold', p, '--preset', 'Colour, boundary, 86% black', '--open', '1',
-    '--close', '1', '--edge-lines', '0.3', '-o', '{out}/bw.png', '--svg', '{out}/bw.svg',
-    '--dump-graph', '{out}/graph.json', '--trace', '{out}/trace.csv']]);
-  cases.push([`${b}-threshold-fix`, ['threshold', p, '--fix', '{out}/../fixes.json', '-o', '{out}/bw.png',
-    '--report', '{out}/report.json']]);
-  cases.push([`${b}-threshold-paper`, ['threshold', p, '--algorithm', 'paper', '--w-area', '1',
-    '--target-area', '0.3', '-o', '{out}/bw.png', '--report', '{out}/report.json']]);
+    cases.push([
+      `${b}-threshold-seed${seed}`,
+      [
+        'threshold',
+        p,
+        '--seed',
+        String(seed),
+        '-o',
+        '{out}/bw.png',
+        '--svg',
+        '{out}/bw.svg',
+        '--report',
+        '{out}/report.json',
+        '--json',
+      ],
+    ]);
+  cases.push([
+    `${b}-threshold-post`,
+    [
+      'threshold',
+      p,
+      '--preset',
+      'Colour, boundary, 86% black',
+      '--open',
+      '1',
+      '--close',
+      '1',
+      '--edge-lines',
+      '0.3',
+      '-o',
+      '{out}/bw.png',
+      '--svg',
+      '{out}/bw.svg',
+      '--dump-graph',
+      '{out}/graph.json',
+      '--trace',
+      '{out}/trace.csv',
+    ],
+  ]);
+  cases.push([
+    `${b}-threshold-fix`,
+    ['threshold', p, '--fix', '{out}/../fixes.json', '-o', '{out}/bw.png', '--report', '{out}/report.json'],
+  ]);
+  cases.push([
+    `${b}-threshold-paper`,
+    [
+      'threshold',
+      p,
+      '--algorithm',
+      'paper',
+      '--w-area',
+      '1',
+      '--target-area',
+      '0.3',
+      '-o',
+      '{out}/bw.png',
+      '--report',
+      '{out}/report.json',
+    ],
+  ]);
   for (const style of ['modal', 'rdp', 'fourier', 'bw', 'palette']) {
     const extra = style === 'palette' ? ['--palette-from', photos[0], '--k', '5'] : [];
     const vec = style === 'rdp' || style === 'fourier' ? ['--svg', '{out}/a.svg'] : [];
-    cases.push([`${b}-abstract-${style}`, ['abstract', p, '--style', style, '--growth-budget', '2000',
-      '-o', '{out}/a.png', '--regions-overlay', '{out}/regions.png', '--json', ...vec, ...extra]]);
+    cases.push([
+      `${b}-abstract-${style}`,
+      [
+        'abstract',
+        p,
+        '--style',
+        style,
+        '--growth-budget',
+        '2000',
+        '-o',
+        '{out}/a.png',
+        '--regions-overlay',
+        '{out}/regions.png',
+        '--json',
+        ...vec,
+        ...extra,
+      ],
+    ]);
   }
   cases.push([`${b}-info`, ['info', p]]);
   cases.push([`${b}-trace`, ['trace', p, '-o', '{out}/t.svg', '--png', '{out}/t.png', '--scale', '2']]);
@@ -98,14 +195,54 @@ for (const p of photos) {
   cases.push([`${b}-blur`, ['blur', p, '--sigma', '2', '-o', '{out}/b.png']]);
 }
 cases.push(['small-abstract-exact', ['abstract', photos[0], '-o', '{out}/a.png', '--json']]);
-cases.push(['small-abstract-exact-threads', ['abstract', photos[0], '--style', 'rdp', '--growth-threads', '3',
-  '-o', '{out}/a.png', '--svg', '{out}/a.svg', '--json']]);
-cases.push(['small-threshold-labels', ['threshold', photos[0], '--labels', '{out}/../small-labels.png',
-  '-o', '{out}/bw.png', '--report', '{out}/report.json']]);
+cases.push([
+  'small-abstract-exact-threads',
+  [
+    'abstract',
+    photos[0],
+    '--style',
+    'rdp',
+    '--growth-threads',
+    '3',
+    '-o',
+    '{out}/a.png',
+    '--svg',
+    '{out}/a.svg',
+    '--json',
+  ],
+]);
+cases.push([
+  'small-threshold-labels',
+  [
+    'threshold',
+    photos[0],
+    '--labels',
+    '{out}/../small-labels.png',
+    '-o',
+    '{out}/bw.png',
+    '--report',
+    '{out}/report.json',
+  ],
+]);
 if (gt) {
   const tiger = path.join(shared, 'bsds_108005.jpg');
-  cases.push(['tiger-features', ['threshold', tiger, '--features', gt, '--w-group', '1', '-o', '{out}/bw.png',
-    '--report', '{out}/report.json', '--dump-graph', '{out}/graph.json']]);
+  cases.push([
+    'tiger-features',
+    [
+      'threshold',
+      tiger,
+      '--features',
+      gt,
+      '--w-group',
+      '1',
+      '-o',
+      '{out}/bw.png',
+      '--report',
+      '{out}/report.json',
+      '--dump-graph',
+      '{out}/graph.json',
+    ],
+  ]);
   cases.push(['tiger-segment-eval', ['segment', tiger, '--method', 'slic', '--eval', gt, '--json']]);
 }
 cases.push(['params-json', ['params', '--json']]);
@@ -113,8 +250,17 @@ cases.push(['bad-weights', ['threshold', photos[0], '--w-col', 'nan', '-o', '{ou
 cases.push(['bad-file', ['threshold', path.join(fixtures, 'bad/truncated.png'), '-o', '{out}/x.png']]);
 
 // Wall-clock fields differ from run to run.
-const CLOCK = new Set(['timings', 'cpuTimings', 'memory', 'peakRssKb', 'sweepsPerSec', 'visitsPerSec', 'ms',
-  'segmentMs', 'file']);
+const CLOCK = new Set([
+  'timings',
+  'cpuTimings',
+  'memory',
+  'peakRssKb',
+  'sweepsPerSec',
+  'visitsPerSec',
+  'ms',
+  'segmentMs',
+  'file',
+]);
 function stripClock(v) {
   if (Array.isArray(v)) return v.map(stripClock);
   if (v && typeof v === 'object') {
@@ -125,13 +271,22 @@ function stripClock(v) {
   return v;
 }
 // Text output: numbers of milliseconds vary; compare with them blanked.
-const blankMs = (s) => s.replace(/[0-9.]+ ms/g, '# ms').replace(/\/[^ ]*build\/same-output\/(ref|cur)\//g, '/OUT/');
+const blankMs = (s) =>
+  s.replace(/[0-9.]+ ms/g, '# ms').replace(/\/[^ ]*build\/same-output\/(ref|cur)\//g, '/OUT/');
 
 function runSide(side, cli, dir) {
   rmSync(dir, { recursive: true, force: true });
   mkdirSync(dir, { recursive: true });
-  writeFileSync(path.join(dir, 'fixes.json'),
-    JSON.stringify({ fixes: [{ x: 5, y: 5, value: 'black' }, { x: 30, y: 20, value: 'white' }, { region: 2, value: 1 }] }));
+  writeFileSync(
+    path.join(dir, 'fixes.json'),
+    JSON.stringify({
+      fixes: [
+        { x: 5, y: 5, value: 'black' },
+        { x: 30, y: 20, value: 'white' },
+        { region: 2, value: 1 },
+      ],
+    }),
+  );
   const lab = sh(cli, ['segment', photos[0], '--method', 'slic', '-o', path.join(dir, 'small-labels.png')]);
   void lab;
   const results = {};
@@ -151,14 +306,24 @@ function compareDirs(a, b) {
   const diffs = [];
   const files = new Set([...readdirSync(a), ...readdirSync(b)]);
   for (const f of [...files].sort()) {
-    const fa = path.join(a, f), fb = path.join(b, f);
-    if (!existsSync(fa) || !existsSync(fb)) { diffs.push(`${f}: only in ${existsSync(fa) ? 'ref' : 'current'}`); continue; }
-    const x = readFileSync(fa), y = readFileSync(fb);
+    const fa = path.join(a, f),
+      fb = path.join(b, f);
+    if (!existsSync(fa) || !existsSync(fb)) {
+      diffs.push(`${f}: only in ${existsSync(fa) ? 'ref' : 'current'}`);
+      continue;
+    }
+    const x = readFileSync(fa),
+      y = readFileSync(fb);
     if (x.equals(y)) continue;
     let same = false;
-    const tx = x.toString('utf8').trim(), ty = y.toString('utf8').trim();
+    const tx = x.toString('utf8').trim(),
+      ty = y.toString('utf8').trim();
     if (f.endsWith('.json') || (f === 'stdout.txt' && tx.startsWith('{'))) {
-      try { same = JSON.stringify(stripClock(JSON.parse(tx))) === JSON.stringify(stripClock(JSON.parse(ty))); } catch { same = false; }
+      try {
+        same = JSON.stringify(stripClock(JSON.parse(tx))) === JSON.stringify(stripClock(JSON.parse(ty)));
+      } catch {
+        same = false;
+      }
     } else if (f.endsWith('.txt')) {
       same = blankMs(tx) === blankMs(ty);
     }
@@ -167,12 +332,19 @@ function compareDirs(a, b) {
   return diffs;
 }
 
-let same = 0, differ = 0;
+let same = 0,
+  differ = 0;
 const refOut = runSide('ref', path.join(refNative, 'wholetone'), path.join(work, 'ref'));
 const curOut = runSide('cur', path.join(root, 'build/native/wholetone'), path.join(work, 'cur'));
 for (const [name] of cases) {
   const d = compareDirs(refOut[name], curOut[name]);
-  if (d.length) { differ++; console.log(`DIFFER ${name}: ${d.join('; ')}`); } else { same++; console.log(`same   ${name}`); }
+  if (d.length) {
+    differ++;
+    console.log(`DIFFER ${name}: ${d.join('; ')}`);
+  } else {
+    same++;
+    console.log(`same   ${name}`);
+  }
 }
 
 // ---- the wasm module: Session (the page's thresholding) and the abstraction ---------
@@ -210,7 +382,13 @@ if (withWasm) {
   const b = await moduleOutputs(path.join(root, 'web/engine'));
   for (const k of Object.keys(a)) {
     const eq = Buffer.isBuffer(a[k]) ? a[k].equals(b[k]) : a[k] === b[k];
-    if (eq) { same++; console.log(`same   wasm ${k}`); } else { differ++; console.log(`DIFFER wasm ${k}`); }
+    if (eq) {
+      same++;
+      console.log(`same   wasm ${k}`);
+    } else {
+      differ++;
+      console.log(`DIFFER wasm ${k}`);
+    }
   }
 }
 console.log(`same-output: ${same} same, ${differ} differ (reference ${sha.slice(0, 10)})`);

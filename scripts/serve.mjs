@@ -10,10 +10,17 @@ import { fileURLToPath } from 'node:url';
 
 const webRoot = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../web');
 const types = {
-  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8',
-  '.mjs': 'text/javascript; charset=utf-8', '.css': 'text/css; charset=utf-8',
-  '.wasm': 'application/wasm', '.png': 'image/png', '.jpg': 'image/jpeg', '.svg': 'image/svg+xml',
-  '.json': 'application/json', '.md': 'text/plain; charset=utf-8', '.ico': 'image/x-icon',
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.png': 'image/png',
+  '.jpg': 'image/jpeg',
+  '.svg': 'image/svg+xml',
+  '.json': 'application/json',
+  '.md': 'text/plain; charset=utf-8',
+  '.ico': 'image/x-icon',
 };
 
 export function startServer(port = 8080, host = '127.0.0.1', dir = webRoot) {
@@ -59,10 +66,13 @@ export function startServer(port = 8080, host = '127.0.0.1', dir = webRoot) {
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
   const port = Number(process.env.PORT || 8080);
-  startServer(port).then(() => {
-    console.log(`wholetone: serving web/ on http://127.0.0.1:${port}/ (Ctrl+C to stop)`);
-  }, (err) => {
-    console.error(`wholetone: cannot listen on 127.0.0.1:${port}: ${err.message}`);
-    process.exit(2);
-  });
+  startServer(port).then(
+    () => {
+      console.log(`wholetone: serving web/ on http://127.0.0.1:${port}/ (Ctrl+C to stop)`);
+    },
+    (err) => {
+      console.error(`wholetone: cannot listen on 127.0.0.1:${port}: ${err.message}`);
+      process.exit(2);
+    },
+  );
 }

@@ -13,7 +13,11 @@ function withProgress(onProgress, run) {
   let thrown = null;
   const r = run((done, total) => {
     if (thrown) return;
-    try { onProgress(done, total); } catch (e) { thrown = { e }; }
+    try {
+      onProgress(done, total);
+    } catch (e) {
+      thrown = { e };
+    }
   });
   if (thrown) throw thrown.e;
   return r;
@@ -23,7 +27,9 @@ function withProgress(onProgress, run) {
 // onProgress(done, total) is called with the regions grown so far.
 Module['abstract'] = function (photo, style, values, reference, onProgress) {
   const opt = (v) => (v === undefined ? null : v);
-  return withProgress(onProgress, (cb) => Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb));
+  return withProgress(onProgress, (cb) =>
+    Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb),
+  );
 };
 // abstractLane(photo, style, values, lane, lanes, onProgress?): one lane of
 // the abstraction's region growth for that style (for a worker of its own;
@@ -31,5 +37,7 @@ Module['abstract'] = function (photo, style, values, reference, onProgress) {
 // Session.abstractFromLanes together with the other lanes.
 Module['abstractLane'] = function (photo, style, values, lane, lanes, onProgress) {
   const opt = (v) => (v === undefined ? null : v);
-  return withProgress(onProgress, (cb) => Module['abstractLaneRaw'](photo, opt(style), opt(values), lane, lanes, cb));
+  return withProgress(onProgress, (cb) =>
+    Module['abstractLaneRaw'](photo, opt(style), opt(values), lane, lanes, cb),
+  );
 };

@@ -10,10 +10,14 @@ for (const el of document.querySelectorAll('wholetone-image')) {
     const { width, height, regions, progress } = e.detail;
     status.textContent = `${width}×${height}, ${regions} regions, energy ${progress.best.total.toFixed(4)} after ${progress.steps} steps.`;
   });
-  el.addEventListener('wholetone-error', (e) => { status.textContent = `Error: ${e.detail.message}`; });
+  el.addEventListener('wholetone-error', (e) => {
+    status.textContent = `Error: ${e.detail.message}`;
+  });
 }
 
-$('cat-target').addEventListener('input', (e) => { $('cat-target-out').value = e.target.value; });
+$('cat-target').addEventListener('input', (e) => {
+  $('cat-target-out').value = e.target.value;
+});
 $('cat-target').addEventListener('change', (e) => $('cat').setAttribute('target-area', e.target.value));
 $('coffee-seed').addEventListener('click', () => {
   const el = $('coffee');

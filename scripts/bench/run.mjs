@@ -31,8 +31,11 @@ export function runCli(kind, args) {
   const t0 = process.hrtime.bigint();
   // Wasm: compile everything before main() (wasm/cli-pre.js), so a stage's
   // time is the engine's work, as in the page where the module is compiled once.
-  const r = spawnSync(cmd, argv, { cwd: root, maxBuffer: 256 << 20,
-    env: kind === 'native' ? process.env : { ...process.env, WT_WASM_EAGER: '1' } });
+  const r = spawnSync(cmd, argv, {
+    cwd: root,
+    maxBuffer: 256 << 20,
+    env: kind === 'native' ? process.env : { ...process.env, WT_WASM_EAGER: '1' },
+  });
   const wallMs = Number(process.hrtime.bigint() - t0) / 1e6;
   if (r.status !== 0) throw new Error(`${kind} ${args.join(' ')}: ${r.stderr}`);
   return { json: JSON.parse(r.stdout.toString()), wallMs };
@@ -57,7 +60,9 @@ function resized1024(photo) {
 
 const stageDir = path.join(root, 'scripts/bench/stages');
 const stages = [];
-for (const f of readdirSync(stageDir).filter((f) => f.endsWith('.mjs')).sort()) {
+for (const f of readdirSync(stageDir)
+  .filter((f) => f.endsWith('.mjs'))
+  .sort()) {
   const mod = await import(pathToFileURL(path.join(stageDir, f)));
   const s = mod.default;
   if (filters.length && !filters.some((x) => s.name.includes(x))) continue;
@@ -67,11 +72,16 @@ for (const f of readdirSync(stageDir).filter((f) => f.endsWith('.mjs')).sort()) 
 const results = [];
 const fmt = (x) => (x === undefined || x === null ? '-' : x >= 100 ? x.toFixed(0) : x.toFixed(2));
 console.log(`wholetone benchmark: ${reps} repetitions, medians in ms (lower is better)\n`);
-console.log(['stage', 'input', 'native', 'wasm', 'wasm/native', 'peer', 'peer ms', 'ours/peer']
-  .map((h, i) => (i < 2 ? h.padEnd(i ? 30 : 34) : h.padStart(12))).join(''));
+console.log(
+  ['stage', 'input', 'native', 'wasm', 'wasm/native', 'peer', 'peer ms', 'ours/peer']
+    .map((h, i) => (i < 2 ? h.padEnd(i ? 30 : 34) : h.padStart(12)))
+    .join(''),
+);
 for (const stage of stages) {
-  const inputs = typeof stage.inputs === 'function' ? stage.inputs({ resized1024, dataDir })
-    : (stage.photos || []).map((p) => ({ label: p, path: path.join(dataDir, p) }));
+  const inputs =
+    typeof stage.inputs === 'function'
+      ? stage.inputs({ resized1024, dataDir })
+      : (stage.photos || []).map((p) => ({ label: p, path: path.join(dataDir, p) }));
   for (const input of inputs) {
     const out = path.join(tmpDir, `${stage.name}-${path.basename(input.path)}`);
     const times = { native: [], wasm: [] };
@@ -83,22 +93,44 @@ for (const stage of stages) {
         if (kind === 'native') lastJson = r.json;
       }
     }
-    const row = { stage: stage.name, input: input.label, native: median(times.native),
-      wasm: median(times.wasm), samples: times, extra: stage.extra ? stage.extra(lastJson) : undefined };
+    const row = {
+      stage: stage.name,
+      input: input.label,
+      native: median(times.native),
+      wasm: median(times.wasm),
+      samples: times,
+      extra: stage.extra ? stage.extra(lastJson) : undefined,
+    };
     row.wasmRatio = row.wasm / row.native;
-    row.peers = stage.peers ? await stage.peers({ root, dataDir, tmpDir, reps, input, photo: input.path,
-      resized1024, ours: row, runCli }) : [];
+    row.peers = stage.peers
+      ? await stage.peers({
+          root,
+          dataDir,
+          tmpDir,
+          reps,
+          input,
+          photo: input.path,
+          resized1024,
+          ours: row,
+          runCli,
+        })
+      : [];
     results.push(row);
     const peers = row.peers.length ? row.peers : [{}];
     peers.forEach((p, k) => {
-      const cells = k === 0 ? [stage.name, input.label, fmt(row.native), fmt(row.wasm), fmt(row.wasmRatio)]
-        : ['', '', '', '', ''];
+      const cells =
+        k === 0
+          ? [stage.name, input.label, fmt(row.native), fmt(row.wasm), fmt(row.wasmRatio)]
+          : ['', '', '', '', ''];
       const ratio = p.ms ? (p.compare ?? row.native) / p.ms : undefined;
-      console.log([...cells, p.name ?? '-', fmt(p.ms), fmt(ratio)]
-        .map((c, i) => {
-          const cut = String(c).slice(0, i < 2 ? (i ? 29 : 33) : 12);
-          return i < 2 ? cut.padEnd(i ? 30 : 34) : cut.padStart(12);
-        }).join(''));
+      console.log(
+        [...cells, p.name ?? '-', fmt(p.ms), fmt(ratio)]
+          .map((c, i) => {
+            const cut = String(c).slice(0, i < 2 ? (i ? 29 : 33) : 12);
+            return i < 2 ? cut.padEnd(i ? 30 : 34) : cut.padStart(12);
+          })
+          .join(''),
+      );
     });
   }
 }

@@ -24,10 +24,19 @@ function ours(args) {
   const m = { regions: 0, br: 0, ue: 0, asa: 0, ev: 0, co: 0 };
   for (const p of photos) {
     const photo = path.join(dataDir, `${p}.jpg`);
-    const j = run(path.join(root, 'build/native/wholetone'),
-      ['segment', photo, ...args, '--json', '--eval', groundTruths(dataDir, photo).join(',')]);
-    m.regions += j.regions; m.br += j.eval.boundaryRecall; m.ue += j.eval.undersegmentationError;
-    m.asa += j.eval.achievableSegmentationAccuracy; m.ev += j.eval.explainedVariation;
+    const j = run(path.join(root, 'build/native/wholetone'), [
+      'segment',
+      photo,
+      ...args,
+      '--json',
+      '--eval',
+      groundTruths(dataDir, photo).join(','),
+    ]);
+    m.regions += j.regions;
+    m.br += j.eval.boundaryRecall;
+    m.ue += j.eval.undersegmentationError;
+    m.asa += j.eval.achievableSegmentationAccuracy;
+    m.ev += j.eval.explainedVariation;
     m.co += j.eval.compactness;
   }
   for (const k in m) m[k] /= photos.length;
@@ -38,8 +47,11 @@ function opencv(args) {
   for (const p of photos) {
     const photo = path.join(dataDir, `${p}.jpg`);
     const j = run(peer, [photo, ...args, '--reps', '1', '--gt', groundTruths(dataDir, photo).join(',')]);
-    m.regions += j.regions4; m.br += j.boundaryRecall; m.ue += j.undersegmentationError;
-    m.asa += j.achievableSegmentationAccuracy; m.co += j.compactness;
+    m.regions += j.regions4;
+    m.br += j.boundaryRecall;
+    m.ue += j.undersegmentationError;
+    m.asa += j.achievableSegmentationAccuracy;
+    m.co += j.compactness;
   }
   for (const k in m) m[k] /= photos.length;
   return m;
@@ -47,16 +59,25 @@ function opencv(args) {
 
 const rows = [
   ['ours SLIC region 18', () => ours(['--method', 'slic', '--slic-region-size', '18'])],
-  ['ours SLIC region 18, merge similar', () => ours(['--method', 'slic', '--slic-region-size', '18', '--slic-merge', 'similar'])],
+  [
+    'ours SLIC region 18, merge similar',
+    () => ours(['--method', 'slic', '--slic-region-size', '18', '--slic-merge', 'similar']),
+  ],
   ['OpenCV SLIC region 18', () => opencv(['--method', 'slic', '--region', '18'])],
   ['OpenCV SLIC region 17', () => opencv(['--method', 'slic', '--region', '17'])],
   ['ours SLIC region 11', () => ours(['--method', 'slic', '--slic-region-size', '11'])],
-  ['ours SLIC region 12, merge similar', () => ours(['--method', 'slic', '--slic-region-size', '12', '--slic-merge', 'similar'])],
+  [
+    'ours SLIC region 12, merge similar',
+    () => ours(['--method', 'slic', '--slic-region-size', '12', '--slic-merge', 'similar']),
+  ],
   ['OpenCV SLIC region 11', () => opencv(['--method', 'slic', '--region', '11'])],
   ['OpenCV SLIC region 12', () => opencv(['--method', 'slic', '--region', '12'])],
   ['ours SLIC region 10 (REFERENCE)', () => ours(['--method', 'slic'])],
   ['OpenCV SLIC region 10 (REFERENCE)', () => opencv(['--method', 'slic'])],
-  ['OpenCV SLIC region 10, 8-bit Lab input (REFERENCE.md setup)', () => opencv(['--method', 'slic', '--slic-input', 'lab8'])],
+  [
+    'OpenCV SLIC region 10, 8-bit Lab input (REFERENCE.md setup)',
+    () => opencv(['--method', 'slic', '--slic-input', 'lab8']),
+  ],
   ['ours SLICO region 10', () => ours(['--method', 'slico'])],
   ['ours FH 8-conn k 100', () => ours(['--method', 'fh', '--fh-k', '100'])],
   ['ours FH 4-conn k 120', () => ours(['--method', 'fh', '--fh-graph', '4-connected', '--fh-k', '120'])],
@@ -74,5 +95,7 @@ const f = (x, d = 4) => (x === undefined ? '-' : x.toFixed(d));
 console.log('| segmenter | regions | BR(2) | UE | ASA | EV | CO |\n|---|---|---|---|---|---|---|');
 for (const [name, fn] of rows) {
   const m = fn();
-  console.log(`| ${name} | ${m.regions.toFixed(0)} | ${f(m.br)} | ${f(m.ue)} | ${f(m.asa)} | ${f(m.ev)} | ${f(m.co)} |`);
+  console.log(
+    `| ${name} | ${m.regions.toFixed(0)} | ${f(m.br)} | ${f(m.ue)} | ${f(m.asa)} | ${f(m.ev)} | ${f(m.co)} |`,
+  );
 }

@@ -13,17 +13,21 @@ import { root } from '../node/support.mjs';
 
 // Counts black, white and other pixels of a canvas in the page (reading the
 // pixels back into node is slow) plus a checksum to compare pictures.
-const canvasStats = (page, selector) => page.$eval(selector, (c) => {
-  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-  let black = 0, white = 0, other = 0, hash = 2166136261;
-  for (let i = 0; i < d.length; i += 4) {
-    if (d[i] === 0 && d[i + 1] === 0 && d[i + 2] === 0) black++;
-    else if (d[i] === 255 && d[i + 1] === 255 && d[i + 2] === 255) white++;
-    else other++;
-    hash = Math.imul(hash ^ d[i], 16777619) >>> 0;
-  }
-  return { width: c.width, height: c.height, black, white, other, hash };
-});
+const canvasStats = (page, selector) =>
+  page.$eval(selector, (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let black = 0,
+      white = 0,
+      other = 0,
+      hash = 2166136261;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] === 0 && d[i + 1] === 0 && d[i + 2] === 0) black++;
+      else if (d[i] === 255 && d[i + 1] === 255 && d[i + 2] === 255) white++;
+      else other++;
+      hash = Math.imul(hash ^ d[i], 16777619) >>> 0;
+    }
+    return { width: c.width, height: c.height, black, white, other, hash };
+  });
 async function assertBw(page, selector) {
   const c = await canvasStats(page, selector);
   assert.equal(c.other, 0, `${selector}: pure black and white`);
@@ -35,17 +39,23 @@ const waitDone = (page, selector, timeout = 25000) =>
   page.waitForSelector(`${selector}[state="done"]`, { timeout });
 // Sets (or, for null, removes) attributes of an element and resolves with the detail of the next
 // wholetone-done (or -error) event it dispatches.
-const change = (page, id, attrs) => page.evaluate(([id, attrs]) => new Promise((resolve) => {
-  const el = document.getElementById(id);
-  const on = (e) => {
-    el.removeEventListener('wholetone-done', on);
-    el.removeEventListener('wholetone-error', on);
-    resolve({ type: e.type, message: e.detail.message, regions: e.detail.regions });
-  };
-  el.addEventListener('wholetone-done', on);
-  el.addEventListener('wholetone-error', on);
-  for (const [k, v] of Object.entries(attrs)) v === null ? el.removeAttribute(k) : el.setAttribute(k, v);
-}), [id, attrs]);
+const change = (page, id, attrs) =>
+  page.evaluate(
+    ([id, attrs]) =>
+      new Promise((resolve) => {
+        const el = document.getElementById(id);
+        const on = (e) => {
+          el.removeEventListener('wholetone-done', on);
+          el.removeEventListener('wholetone-error', on);
+          resolve({ type: e.type, message: e.detail.message, regions: e.detail.regions });
+        };
+        el.addEventListener('wholetone-done', on);
+        el.addEventListener('wholetone-error', on);
+        for (const [k, v] of Object.entries(attrs))
+          v === null ? el.removeAttribute(k) : el.setAttribute(k, v);
+      }),
+    [id, attrs],
+  );
 
 test('embed example: both elements render black and white, with no console errors', async (t) => {
   const { page, problems } = await openApp(t, '/embed-example.html');
@@ -113,31 +123,54 @@ test('embed example: bad attributes show an error in the element and keep the pi
 
   // The engine crashes (a wasm trap): the element starts a new one and
   // renders the same picture again by itself.
-  r = await page.evaluate(() => new Promise((resolve) => {
-    const el = document.getElementById('cat');
-    const old = el.wholetone;
-    el.addEventListener('wholetone-done', () => resolve({ replaced: el.wholetone !== old, oldAlive: old.alive }), { once: true });
-    el.addEventListener('wholetone-error', (e) => resolve({ error: e.detail.message }), { once: true });
-    old.selfTest('trap').catch(() => {});
-  }));
+  r = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const el = document.getElementById('cat');
+        const old = el.wholetone;
+        el.addEventListener(
+          'wholetone-done',
+          () => resolve({ replaced: el.wholetone !== old, oldAlive: old.alive }),
+          { once: true },
+        );
+        el.addEventListener('wholetone-error', (e) => resolve({ error: e.detail.message }), { once: true });
+        old.selfTest('trap').catch(() => {});
+      }),
+  );
   assert.deepEqual(r, { replaced: true, oldAlive: false });
   assert.deepEqual(await canvasStats(page, '#cat canvas'), first);
   // Chromium logs the failed fetch of the missing photo (and possibly the
   // trap we caused); nothing else.
-  assert.deepEqual(problems.filter((p) => !/unreachable|RuntimeError/.test(p)),
-    ['console: Failed to load resource: the server responded with a status of 404 (Not Found)']);
+  assert.deepEqual(
+    problems.filter((p) => !/unreachable|RuntimeError/.test(p)),
+    ['console: Failed to load resource: the server responded with a status of 404 (Not Found)'],
+  );
 });
 
 test('npm pack: the tarball, unpacked under another site, is importable and works', async (t) => {
   const tmp = mkdtempSync(path.join(tmpdir(), 'wt-pack-'));
   t.after(() => rmSync(tmp, { recursive: true, force: true }));
-  const out = execFileSync('npm', ['pack', '--silent', '--pack-destination', tmp], { cwd: root, encoding: 'utf8' });
+  const out = execFileSync('npm', ['pack', '--silent', '--pack-destination', tmp], {
+    cwd: root,
+    encoding: 'utf8',
+  });
   const tgz = path.join(tmp, out.trim().split('\n').pop());
   const listing = execFileSync('tar', ['tzf', tgz], { encoding: 'utf8' }).split('\n');
-  for (const f of ['package.json', 'web/lib/wholetone.mjs', 'web/lib/wholetone-image.mjs', 'web/worker/worker.js',
-    'web/worker/worker-core.js', 'web/protocol.js', 'web/engine/wholetone.js', 'web/engine/wholetone.wasm'])
+  for (const f of [
+    'package.json',
+    'web/lib/wholetone.mjs',
+    'web/lib/wholetone-image.mjs',
+    'web/worker/worker.js',
+    'web/worker/worker-core.js',
+    'web/protocol.js',
+    'web/engine/wholetone.js',
+    'web/engine/wholetone.wasm',
+  ])
     assert.ok(listing.includes(`package/${f}`), `tarball has ${f}`);
-  assert.ok(!listing.some((f) => f.startsWith('package/engine/') || f.startsWith('package/tests/')), 'no sources or tests');
+  assert.ok(
+    !listing.some((f) => f.startsWith('package/engine/') || f.startsWith('package/tests/')),
+    'no sources or tests',
+  );
 
   // A scratch site: the package in node_modules, a page with an import map built from its exports.
   const site = path.join(tmp, 'site');
@@ -149,13 +182,18 @@ test('npm pack: the tarball, unpacked under another site, is importable and work
   for (const [k, v] of Object.entries(pkg.exports))
     imports[k === '.' ? 'wholetone' : `wholetone/${k.slice(2)}`] = `/node_modules/wholetone/${v.slice(2)}`;
   copyFileSync(path.join(root, 'web/samples/chelsea.png'), path.join(site, 'photo.png'));
-  writeFileSync(path.join(site, 'index.html'), `<!doctype html><html><head><meta charset="utf-8">
+  writeFileSync(
+    path.join(site, 'index.html'),
+    `<!doctype html><html><head><meta charset="utf-8">
 <link rel="icon" href="data:,">
 <script type="importmap">${JSON.stringify({ imports })}</script>
 <script type="module" src="main.mjs"></script></head>
 <body><wholetone-image id="el" src="photo.png" preset="Colour only" seed="3" restarts="0"></wholetone-image>
-<canvas id="api"></canvas></body></html>`);
-  writeFileSync(path.join(site, 'main.mjs'), `
+<canvas id="api"></canvas></body></html>`,
+  );
+  writeFileSync(
+    path.join(site, 'main.mjs'),
+    `
 import { createWholetone } from 'wholetone';
 import 'wholetone/element';
 const out = {};
@@ -196,7 +234,8 @@ try {
   out.failure = String(e && e.stack || e);
 }
 window.__results = out;
-`);
+`,
+  );
   const { page, problems } = await openApp(t, '/', { root: site });
   await page.waitForFunction(() => window.__results, null, { timeout: 25000 });
   const r = await page.evaluate(() => window.__results);

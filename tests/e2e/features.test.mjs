@@ -13,32 +13,57 @@ const regions = async (page) => Number(await page.getAttribute('body', 'data-reg
 const progressCount = async (page) => Number(await page.getAttribute('body', 'data-progress'));
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 // Waits for a run that reports progress after `since` to finish.
-const waitNewRunDone = (page, since, timeout = 30000) => page.waitForFunction(
-  (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done', since, { timeout });
-const waitRestores = (page, n) => page.waitForFunction(
-  (k) => Number(document.body.dataset.restores) === k && document.body.dataset.state === 'done', n, { timeout: 30000 });
+const waitNewRunDone = (page, since, timeout = 30000) =>
+  page.waitForFunction(
+    (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done',
+    since,
+    { timeout },
+  );
+const waitRestores = (page, n) =>
+  page.waitForFunction(
+    (k) => Number(document.body.dataset.restores) === k && document.body.dataset.state === 'done',
+    n,
+    { timeout: 30000 },
+  );
 // Pictures stay in the page (reading a whole canvas out through the
 // devtools protocol costs seconds): snap() keeps the red channel of #view
 // under a name, differing() counts the pixels where two snaps differ.
-const snap = (page, name) => page.$eval('#view', (c, n) => {
-  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-  const r = new Uint8Array(d.length / 4);
-  for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
-  (window.wtSnaps ||= {})[n] = r;
-  return { width: c.width, height: c.height };
-}, name);
-const differing = (page, a, b) => page.evaluate(([a, b]) => {
-  const x = window.wtSnaps[a], y = window.wtSnaps[b];
-  if (x.length !== y.length) return -1;
-  let n = 0;
-  for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
-  return n;
-}, [a, b]);
+const snap = (page, name) =>
+  page.$eval(
+    '#view',
+    (c, n) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const r = new Uint8Array(d.length / 4);
+      for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
+      (window.wtSnaps ||= {})[n] = r;
+      return { width: c.width, height: c.height };
+    },
+    name,
+  );
+const differing = (page, a, b) =>
+  page.evaluate(
+    ([a, b]) => {
+      const x = window.wtSnaps[a],
+        y = window.wtSnaps[b];
+      if (x.length !== y.length) return -1;
+      let n = 0;
+      for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
+      return n;
+    },
+    [a, b],
+  );
 const pixel = (page, name, i) => page.evaluate(([n, i]) => window.wtSnaps[n][i], [name, i]);
 // A quicker optimiser (fewer sweeps) keeps each run about a second: the
 // tests are about what changes, not about the best picture.
-const FAST = '/#settings=' + Buffer.from(JSON.stringify({ format: 'wholetone-settings', version: 1,
-  values: { cooling: 0.95, patience: 40, restarts: 0 } })).toString('base64url');
+const FAST =
+  '/#settings=' +
+  Buffer.from(
+    JSON.stringify({
+      format: 'wholetone-settings',
+      version: 1,
+      values: { cooling: 0.95, patience: 40, restarts: 0 },
+    }),
+  ).toString('base64url');
 // A horizontal brush stroke across the picture at height fraction fy.
 async function stroke(page, fy, fx0 = 0.1, fx1 = 0.9) {
   await page.locator('#view').scrollIntoViewIfNeeded();
@@ -49,8 +74,11 @@ async function stroke(page, fy, fx0 = 0.1, fx1 = 0.9) {
   await page.mouse.move(box.x + box.width * fx1, y, { steps: 25 });
   await page.mouse.up();
 }
-const fixCount = (page, re) => page.waitForFunction(
-  (src) => new RegExp(src).test(document.getElementById('fix-count').textContent), re.source);
+const fixCount = (page, re) =>
+  page.waitForFunction(
+    (src) => new RegExp(src).test(document.getElementById('fix-count').textContent),
+    re.source,
+  );
 
 test('features: a painted stroke splits regions and changes the result; undo/redo are exact; a wrong-size map is refused', async (t) => {
   const { page, problems } = await openApp(t, FAST);
@@ -69,7 +97,7 @@ test('features: a painted stroke splits regions and changes the result; undo/red
   const r1 = await regions(page);
   await snap(page, 'after');
   assert.ok(r1 > r0, `regions ${r0} -> ${r1}`);
-  assert.ok(await differing(page, 'before', 'after') > 0, 'the result changed');
+  assert.ok((await differing(page, 'before', 'after')) > 0, 'the result changed');
   assert.equal(await page.getAttribute('body', 'data-features'), '1');
   assert.match(await page.textContent('#feature-count'), /1 feature/);
   // The overlay shows the feature (opaque boundary pixels in the stroke's row).
@@ -88,10 +116,16 @@ test('features: a painted stroke splits regions and changes the result; undo/red
   const dir = mkdtempSync(path.join(tmpdir(), 'wt-feat-'));
   t.after(() => rmSync(dir, { recursive: true, force: true }));
   const wrong = path.join(dir, 'wrong-size.png');
-  writeFileSync(wrong, encodeGreyPng(40, 30, (x) => (x < 20 ? 1 : 2)));
+  writeFileSync(
+    wrong,
+    encodeGreyPng(40, 30, (x) => (x < 20 ? 1 : 2)),
+  );
   await page.setInputFiles('#feature-file', wrong);
   await page.waitForSelector('#error:not([hidden])');
-  assert.match(await page.textContent('#error'), /wrong-size\.png: feature map is 40x30 but the photo is 451x300; the features are unchanged/);
+  assert.match(
+    await page.textContent('#error'),
+    /wrong-size\.png: feature map is 40x30 but the photo is 451x300; the features are unchanged/,
+  );
   assert.equal(await regions(page), r1);
   assert.equal(await page.getAttribute('body', 'data-features'), '1');
   await snap(page, 'now');
@@ -111,21 +145,37 @@ test('features: a painted stroke splits regions and changes the result; undo/red
   await snap(page, 'redone');
   assert.equal(await differing(page, 'redone', 'after'), 0, 'redo shows the later result exactly');
   // A crashed engine is replaced and gets the features back.
-  await page.evaluate(() => { document.body.dataset.regions = '0'; window.wholetoneSelfTest(); });
-  await page.waitForFunction((n) => document.body.dataset.respawns === '1' && document.body.dataset.state === 'done' &&
-    Number(document.body.dataset.regions) === n, r1, { timeout: 30000 });
+  await page.evaluate(() => {
+    document.body.dataset.regions = '0';
+    window.wholetoneSelfTest();
+  });
+  await page.waitForFunction(
+    (n) =>
+      document.body.dataset.respawns === '1' &&
+      document.body.dataset.state === 'done' &&
+      Number(document.body.dataset.regions) === n,
+    r1,
+    { timeout: 30000 },
+  );
   // The eraser, wider, over the same path: no feature is left, the regions are whole again.
   await page.check('#eraser');
   await page.fill('#brush-size', '12');
   await page.dispatchEvent('#brush-size', 'input');
   await stroke(page, 0.5, 0.05, 0.95);
-  await page.waitForFunction((n) => Number(document.body.dataset.regions) === n && document.body.dataset.features === '0', r0, { timeout: 20000 });
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.regions) === n && document.body.dataset.features === '0',
+    r0,
+    { timeout: 20000 },
+  );
   // Clear: no feature map at all.
   await page.click('#clear-features');
   await page.waitForFunction(() => /No features/.test(document.getElementById('feature-count').textContent));
   await page.waitForFunction((n) => Number(document.body.dataset.regions) === n, r0, { timeout: 20000 });
   // The only console noise allowed is the trap we caused.
-  assert.deepEqual(problems.filter((p) => !/unreachable|RuntimeError/.test(p)), []);
+  assert.deepEqual(
+    problems.filter((p) => !/unreachable|RuntimeError/.test(p)),
+    [],
+  );
 });
 
 test('undo: after a fix the previous assignment returns exactly, redo reapplies it; Ctrl+Z restores a slider', async (t) => {
@@ -139,15 +189,18 @@ test('undo: after a fix the previous assignment returns exactly, redo reapplies 
     return -1;
   });
   assert.ok(white >= 0);
-  const wx = white % 451, wy = Math.floor(white / 451);
+  const wx = white % 451,
+    wy = Math.floor(white / 451);
   const box = await page.locator('#view').boundingBox();
   let since = await progressCount(page);
-  await page.locator('#view').click({ position: { x: (wx + 0.5) * box.width / 451, y: (wy + 0.5) * box.height / 300 } });
+  await page
+    .locator('#view')
+    .click({ position: { x: ((wx + 0.5) * box.width) / 451, y: ((wy + 0.5) * box.height) / 300 } });
   await fixCount(page, /1 fixed region/);
   await waitNewRunDone(page, since);
   await snap(page, 'fixed');
   assert.equal(await pixel(page, 'fixed', white), 0, 'the fixed region is black');
-  assert.ok(await differing(page, 'before', 'fixed') > 0);
+  assert.ok((await differing(page, 'before', 'fixed')) > 0);
 
   await page.click('#undo');
   await waitRestores(page, 1);
@@ -166,7 +219,7 @@ test('undo: after a fix the previous assignment returns exactly, redo reapplies 
   await page.dispatchEvent('[data-param="w-alike"] input[type=number]', 'change');
   await waitNewRunDone(page, since);
   await snap(page, 'slider');
-  assert.ok(await differing(page, 'slider', 'fixed') > 0, 'the slider changed the picture');
+  assert.ok((await differing(page, 'slider', 'fixed')) > 0, 'the slider changed the picture');
   await page.keyboard.press('Control+z');
   await waitRestores(page, 3);
   assert.equal(await page.inputValue('[data-param="w-alike"] input[type=number]'), '1');
@@ -191,9 +244,9 @@ test('features: a BSDS ground-truth PNG from ../shared/data loads as features', 
   await waitNewRunDone(page, since);
   const nf = Number(await page.getAttribute('body', 'data-features'));
   assert.ok(nf >= 2, `${nf} features`);
-  assert.ok(await regions(page) > r0, `regions ${r0} -> ${await regions(page)}`);
+  assert.ok((await regions(page)) > r0, `regions ${r0} -> ${await regions(page)}`);
   await snap(page, 'after');
-  assert.ok(await differing(page, 'before', 'after') > 0);
+  assert.ok((await differing(page, 'before', 'after')) > 0);
   assert.deepEqual(problems, []);
 });
 
@@ -219,7 +272,11 @@ test('persistence: a reload restores the uploaded photo, settings, fixes and fea
 
   await page.reload();
   await waitDone(page);
-  assert.equal(await page.evaluate(() => document.getElementById('view').width), 64, 'the uploaded photo, not the sample');
+  assert.equal(
+    await page.evaluate(() => document.getElementById('view').width),
+    64,
+    'the uploaded photo, not the sample',
+  );
   assert.equal(await page.inputValue('[data-param="w-opp"] input[type=number]'), '0.7');
   await fixCount(page, /1 fixed region/);
   assert.equal(await page.getAttribute('body', 'data-features'), '1');
@@ -235,36 +292,61 @@ test('persistence: a reload restores the uploaded photo, settings, fixes and fea
   await page.click('#clear-features');
   await page.waitForFunction((n) => Number(document.body.dataset.regions) === n, r0, { timeout: 20000 });
   await page.setInputFiles('#import-settings', file);
-  await page.waitForFunction((n) => Number(document.body.dataset.regions) === n && document.body.dataset.features === '1',
-    r1, { timeout: 20000 });
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.regions) === n && document.body.dataset.features === '1',
+    r1,
+    { timeout: 20000 },
+  );
   await fixCount(page, /1 fixed region/);
   // A settings file with a malformed feature map is refused as a whole.
   const badFile = path.join(path.dirname(file), 'bad-features.json');
-  writeFileSync(badFile, JSON.stringify({ ...saved, values: { 'w-opp': 0.2 }, features: { width: 64, height: 43, runs: [1, 5] } }));
+  writeFileSync(
+    badFile,
+    JSON.stringify({ ...saved, values: { 'w-opp': 0.2 }, features: { width: 64, height: 43, runs: [1, 5] } }),
+  );
   await page.setInputFiles('#import-settings', badFile);
   await page.waitForSelector('#error:not([hidden])');
-  assert.match(await page.textContent('#error'), /bad-features\.json: features: the runs cover 5 pixels, not 64x43; your current settings are unchanged/);
+  assert.match(
+    await page.textContent('#error'),
+    /bad-features\.json: features: the runs cover 5 pixels, not 64x43; your current settings are unchanged/,
+  );
   assert.equal(await page.inputValue('[data-param="w-opp"] input[type=number]'), '0.7');
 
   // Malformed stored values: the page opens the sample and says why.
-  await page.evaluate(() => new Promise((resolve, reject) => {
-    localStorage.setItem('wholetone-features', '{"format": "wholetone-features", "version": 1, "runs": [1');
-    const req = indexedDB.open('wholetone', 1);
-    req.onsuccess = () => {
-      const tx = req.result.transaction('photo', 'readwrite');
-      tx.objectStore('photo').put({ kind: 'nope', name: 'x.png' }, 'last');
-      tx.oncomplete = () => { req.result.close(); resolve(); };
-      tx.onerror = () => reject(tx.error);
-    };
-    req.onerror = () => reject(req.error);
-  }));
+  await page.evaluate(
+    () =>
+      new Promise((resolve, reject) => {
+        localStorage.setItem(
+          'wholetone-features',
+          '{"format": "wholetone-features", "version": 1, "runs": [1',
+        );
+        const req = indexedDB.open('wholetone', 1);
+        req.onsuccess = () => {
+          const tx = req.result.transaction('photo', 'readwrite');
+          tx.objectStore('photo').put({ kind: 'nope', name: 'x.png' }, 'last');
+          tx.oncomplete = () => {
+            req.result.close();
+            resolve();
+          };
+          tx.onerror = () => reject(tx.error);
+        };
+        req.onerror = () => reject(req.error);
+      }),
+  );
   await page.reload();
   await waitDone(page);
   assert.equal(await page.evaluate(() => document.getElementById('view').width), 451, 'the sample');
   await page.waitForSelector('#error:not([hidden])');
   const msg = await page.textContent('#error');
   assert.match(msg, /saved features were ignored: malformed JSON/);
-  assert.match(msg, /stored photo was ignored \(the stored photo has an unknown kind 'nope'\); showing the sample/);
-  assert.equal(await page.inputValue('[data-param="w-opp"] input[type=number]'), '0.7', 'settings still restored');
+  assert.match(
+    msg,
+    /stored photo was ignored \(the stored photo has an unknown kind 'nope'\); showing the sample/,
+  );
+  assert.equal(
+    await page.inputValue('[data-param="w-opp"] input[type=number]'),
+    '0.7',
+    'settings still restored',
+  );
   assert.deepEqual(problems, []);
 });

@@ -7,18 +7,25 @@ import { inflateSync } from 'node:zlib';
 import { openApp, canvasPixels } from './support.mjs';
 import { fixtures } from '../node/support.mjs';
 
-const waitDone = (page, timeout = 30000) =>
-  page.waitForSelector('body[data-state="done"]', { timeout });
+const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 const progressCount = async (page) => Number(await page.getAttribute('body', 'data-progress'));
 // Waits for a run that reports progress after `since` to finish.
-const waitNewRunDone = (page, since, timeout = 30000) => page.waitForFunction(
-  (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done', since, { timeout });
+const waitNewRunDone = (page, since, timeout = 30000) =>
+  page.waitForFunction(
+    (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done',
+    since,
+    { timeout },
+  );
 
 function bw(px) {
-  let black = 0, white = 0, other = 0;
+  let black = 0,
+    white = 0,
+    other = 0;
   for (let i = 0; i < px.data.length; i += 4) {
     const v = px.data[i];
-    if (v === 0) black++; else if (v === 255) white++; else other++;
+    if (v === 0) black++;
+    else if (v === 255) white++;
+    else other++;
   }
   return { black, white, other };
 }
@@ -30,18 +37,29 @@ function differing(a, b) {
 
 // Minimal PNG decoder for 8-bit RGBA non-interlaced PNGs (what the engine writes).
 function decodePng(buf) {
-  let off = 8, w = 0, h = 0, ct = 0;
+  let off = 8,
+    w = 0,
+    h = 0,
+    ct = 0;
   const idat = [];
   while (off < buf.length) {
-    const len = buf.readUInt32BE(off), type = buf.toString('ascii', off + 4, off + 8);
+    const len = buf.readUInt32BE(off),
+      type = buf.toString('ascii', off + 4, off + 8);
     const data = buf.subarray(off + 8, off + 8 + len);
-    if (type === 'IHDR') { w = data.readUInt32BE(0); h = data.readUInt32BE(4); assert.equal(data[8], 8); ct = data[9]; }
+    if (type === 'IHDR') {
+      w = data.readUInt32BE(0);
+      h = data.readUInt32BE(4);
+      assert.equal(data[8], 8);
+      ct = data[9];
+    }
     if (type === 'IDAT') idat.push(data);
     off += 12 + len;
   }
   const raw = inflateSync(Buffer.concat(idat));
   assert.ok(ct === 0 || ct === 6, `colour type ${ct}`);
-  const bpp = ct === 6 ? 4 : 1, stride = w * bpp, out = new Uint8Array(w * h * bpp);
+  const bpp = ct === 6 ? 4 : 1,
+    stride = w * bpp,
+    out = new Uint8Array(w * h * bpp);
   for (let y = 0; y < h; ++y) {
     const f = raw[y * (stride + 1)];
     for (let x = 0; x < stride; ++x) {
@@ -50,14 +68,22 @@ function decodePng(buf) {
       const b = y > 0 ? out[(y - 1) * stride + x] : 0;
       const c = x >= bpp && y > 0 ? out[(y - 1) * stride + x - bpp] : 0;
       let v;
-      if (f === 0) v = r; else if (f === 1) v = r + a; else if (f === 2) v = r + b;
+      if (f === 0) v = r;
+      else if (f === 1) v = r + a;
+      else if (f === 2) v = r + b;
       else if (f === 3) v = r + ((a + b) >> 1);
-      else { const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c); v = r + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c); }
+      else {
+        const p = a + b - c,
+          pa = Math.abs(p - a),
+          pb = Math.abs(p - b),
+          pc = Math.abs(p - c);
+        v = r + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
+      }
       out[y * stride + x] = v & 255;
     }
   }
   if (bpp === 4) return { width: w, height: h, data: Array.from(out) };
-  const rgba = new Uint8Array(w * h * 4);  // grey -> RGBA
+  const rgba = new Uint8Array(w * h * 4); // grey -> RGBA
   for (let i = 0; i < w * h; ++i) rgba.set([out[i], out[i], out[i], 255], 4 * i);
   return { width: w, height: h, data: Array.from(rgba) };
 }
@@ -77,7 +103,10 @@ test('studio: sample, live slider, click-to-fix, export, bad file, upload', asyn
   // The energy chart plotted the run.
   assert.ok(Number(await page.getAttribute('body', 'data-chart-points')) >= 2);
   const chartPx = await canvasPixels(page, '#chart');
-  assert.ok(chartPx.data.some((v, i) => i % 4 === 3 && v > 0), 'the chart has ink');
+  assert.ok(
+    chartPx.data.some((v, i) => i % 4 === 3 && v > 0),
+    'the chart has ink',
+  );
 
   // 2. Moving a weight slider changes the picture (live, with reheat).
   let since = await progressCount(page);
@@ -91,13 +120,20 @@ test('studio: sample, live slider, click-to-fix, export, bad file, upload', asyn
   assert.ok(c2.black > c1.black + 10000, `more black after target 0.9: ${c1.black} -> ${c2.black}`);
 
   // 3. Click a white region to fix it black: it stays black after more optimisation.
-  let wx = -1, wy = -1;
+  let wx = -1,
+    wy = -1;
   for (let i = 0; i < dark.data.length; i += 4 * 97) {
-    if (dark.data[i] === 255) { wx = (i / 4) % 451; wy = Math.floor(i / 4 / 451); break; }
+    if (dark.data[i] === 255) {
+      wx = (i / 4) % 451;
+      wy = Math.floor(i / 4 / 451);
+      break;
+    }
   }
   assert.ok(wx >= 0, 'found a white pixel');
   const box = await page.locator('#view').boundingBox();
-  await page.locator('#view').click({ position: { x: (wx + 0.5) * box.width / 451, y: (wy + 0.5) * box.height / 300 } });
+  await page
+    .locator('#view')
+    .click({ position: { x: ((wx + 0.5) * box.width) / 451, y: ((wy + 0.5) * box.height) / 300 } });
   await page.waitForFunction(() => /1 fixed region/.test(document.getElementById('fix-count').textContent));
   await waitDone(page);
   // more optimisation: a new seed
@@ -121,7 +157,10 @@ test('studio: sample, live slider, click-to-fix, export, bad file, upload', asyn
   // 5. A corrupt file: an error, and the previous photo and result stay.
   await page.setInputFiles('#file', path.join(fixtures, 'bad/truncated.png'));
   await page.waitForSelector('#error:not([hidden])', { timeout: 10000 });
-  assert.match(await page.textContent('#error'), /truncated\.png: truncated or corrupt png.*kept the previous photo/);
+  assert.match(
+    await page.textContent('#error'),
+    /truncated\.png: truncated or corrupt png.*kept the previous photo/,
+  );
   const still = await canvasPixels(page, '#view');
   assert.equal(differing(still, fixed), 0);
 
@@ -181,13 +220,16 @@ test('studio: a crashed engine is respawned and the work restored', async (t) =>
   // The restored run replays the settings from a fresh start, not the live
   // history (which depends on when each change arrived), so the picture may
   // be another near-optimum; the fixed region keeps its colour.
-  const fixedPx = (20 * 451 / (await page.locator('#view').boundingBox()).width) | 0;
+  const fixedPx = ((20 * 451) / (await page.locator('#view').boundingBox()).width) | 0;
   const c = bw(after);
   assert.equal(c.other, 0);
   assert.ok(c.black > 2000 && c.white > 2000, JSON.stringify(c));
   assert.equal(after.data[(fixedPx * 451 + fixedPx) * 4], before.data[(fixedPx * 451 + fixedPx) * 4]);
   // The only console noise allowed is the trap we caused.
-  assert.deepEqual(problems.filter((p) => !/unreachable|RuntimeError/.test(p)), []);
+  assert.deepEqual(
+    problems.filter((p) => !/unreachable|RuntimeError/.test(p)),
+    [],
+  );
 });
 
 test('studio: settings and fixes persist across reloads; bad settings are refused', async (t) => {
@@ -216,9 +258,13 @@ test('studio: settings and fixes persist across reloads; bad settings are refuse
   await other.waitForSelector('body[data-state="done"]', { timeout: 30000 });
   assert.equal(await other.inputValue('[data-param="w-opp"] input[type=number]'), '0.7');
   // A hash with an out-of-range value is refused with a message; defaults stay.
-  const { page: third } = await openApp(t, '/#settings=' +
-    Buffer.from(JSON.stringify({ format: 'wholetone-settings', version: 1, values: { 'w-col': -4 } }))
-      .toString('base64url'));
+  const { page: third } = await openApp(
+    t,
+    '/#settings=' +
+      Buffer.from(
+        JSON.stringify({ format: 'wholetone-settings', version: 1, values: { 'w-col': -4 } }),
+      ).toString('base64url'),
+  );
   await third.waitForSelector('#error:not([hidden])', { timeout: 30000 });
   assert.match(await third.textContent('#error'), /rejected.*w-col/);
   assert.equal(await third.inputValue('[data-param="w-col"] input[type=number]'), '1');
@@ -227,8 +273,9 @@ test('studio: settings and fixes persist across reloads; bad settings are refuse
 
 test('studio: a photo above the pixel limit is refused with an offer to downscale', async (t) => {
   // A link that lowers the engine's pixel limit below the sample's 451x300.
-  const hash = Buffer.from(JSON.stringify({ format: 'wholetone-settings', version: 1,
-    values: { 'max-pixels': 100000 } })).toString('base64url');
+  const hash = Buffer.from(
+    JSON.stringify({ format: 'wholetone-settings', version: 1, values: { 'max-pixels': 100000 } }),
+  ).toString('base64url');
   const { page, problems } = await openApp(t, '/#settings=' + hash);
   await page.waitForSelector('#downscale-offer:not([hidden])', { timeout: 30000 });
   assert.match(await page.textContent('#error'), /above the limit of 100000 pixels/);
@@ -252,10 +299,19 @@ test('studio: works at phone width (no horizontal scroll, tap to fix)', async (t
   await page.locator('#view').click({ position: { x: box.width / 2, y: box.height / 2 } });
   await page.waitForFunction(() => /1 fixed region/.test(document.getElementById('fix-count').textContent));
   // Every control has a label (keyboard and screen-reader use).
-  const unlabelled = await page.evaluate(() => [...document.querySelectorAll('input, select, button')]
-    .filter((el) => !el.classList.contains('visually-hidden') && el.type !== 'radio' && el.type !== 'file' &&
-      !(el.labels && el.labels.length) && !el.getAttribute('aria-label') && !(el.tagName === 'BUTTON' && el.textContent.trim()))
-    .map((el) => el.id || el.outerHTML.slice(0, 60)));
+  const unlabelled = await page.evaluate(() =>
+    [...document.querySelectorAll('input, select, button')]
+      .filter(
+        (el) =>
+          !el.classList.contains('visually-hidden') &&
+          el.type !== 'radio' &&
+          el.type !== 'file' &&
+          !(el.labels && el.labels.length) &&
+          !el.getAttribute('aria-label') &&
+          !(el.tagName === 'BUTTON' && el.textContent.trim()),
+      )
+      .map((el) => el.id || el.outerHTML.slice(0, 60)),
+  );
   assert.deepEqual(unlabelled, []);
   assert.deepEqual(problems, []);
 });

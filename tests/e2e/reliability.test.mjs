@@ -6,8 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openApp, canvasPixels } from './support.mjs';
 
-const waitDone = (page, timeout = 30000) =>
-  page.waitForSelector('body[data-state="done"]', { timeout });
+const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 
 // Collects securitypolicyviolation events from the first script on.
 async function openWithCspLog(t) {
@@ -15,7 +14,8 @@ async function openWithCspLog(t) {
   await app.page.addInitScript(() => {
     window.cspViolations = [];
     document.addEventListener('securitypolicyviolation', (e) =>
-      window.cspViolations.push(`${e.violatedDirective} ${e.blockedURI}`));
+      window.cspViolations.push(`${e.violatedDirective} ${e.blockedURI}`),
+    );
   });
   await app.page.reload();
   return app;
@@ -43,33 +43,49 @@ test('studio: works under its Content-Security-Policy, which is enforced', async
     s.textContent = 'window.inlineRan = true;';
     document.head.append(s);
     let fetched = 'allowed';
-    try { await fetch('http://127.0.0.2:9/x'); } catch { fetched = 'refused'; }
+    try {
+      await fetch('http://127.0.0.2:9/x');
+    } catch {
+      fetched = 'refused';
+    }
     await new Promise((r) => setTimeout(r, 100));
     return { inlineRan: window.inlineRan === true, fetched, violations: window.cspViolations };
   });
   assert.equal(outcome.inlineRan, false);
   assert.equal(outcome.fetched, 'refused');
-  assert.ok(outcome.violations.some((v) => /^script-src/.test(v)), outcome.violations.join('; '));
-  assert.ok(outcome.violations.some((v) => /^connect-src|^default-src/.test(v)), outcome.violations.join('; '));
+  assert.ok(
+    outcome.violations.some((v) => /^script-src/.test(v)),
+    outcome.violations.join('; '),
+  );
+  assert.ok(
+    outcome.violations.some((v) => /^connect-src|^default-src/.test(v)),
+    outcome.violations.join('; '),
+  );
   // Chromium logs the refusals we provoked on purpose; nothing else.
-  assert.deepEqual(problems.filter((p) => !/Content Security Policy|Failed to fetch|127\.0\.0\.2/.test(p)), []);
+  assert.deepEqual(
+    problems.filter((p) => !/Content Security Policy|Failed to fetch|127\.0\.0\.2/.test(p)),
+    [],
+  );
 });
 
 // Builds a ~40 MP JPEG in the page (the sample drawn large, with grain so the
 // segmenter has real work) and opens it through the file input.
 async function openHugePhoto(page, width, height) {
-  await page.evaluate(async ([w, h]) => {
-    const img = await createImageBitmap(await (await fetch('samples/chelsea.png')).blob());
-    const c = new OffscreenCanvas(w, h);
-    const ctx = c.getContext('2d');
-    ctx.drawImage(img, 0, 0, w, h);
-    const blob = await c.convertToBlob({ type: 'image/jpeg', quality: 0.92 });
-    const dt = new DataTransfer();
-    dt.items.add(new File([blob], 'huge.jpg', { type: 'image/jpeg' }));
-    const input = document.getElementById('file');
-    input.files = dt.files;
-    input.dispatchEvent(new Event('change'));
-  }, [width, height]);
+  await page.evaluate(
+    async ([w, h]) => {
+      const img = await createImageBitmap(await (await fetch('samples/chelsea.png')).blob());
+      const c = new OffscreenCanvas(w, h);
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0, w, h);
+      const blob = await c.convertToBlob({ type: 'image/jpeg', quality: 0.92 });
+      const dt = new DataTransfer();
+      dt.items.add(new File([blob], 'huge.jpg', { type: 'image/jpeg' }));
+      const input = document.getElementById('file');
+      input.files = dt.files;
+      input.dispatchEvent(new Event('change'));
+    },
+    [width, height],
+  );
 }
 
 test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s; nothing is lost', async (t) => {
@@ -79,8 +95,11 @@ test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s;
   const runs = Number(await page.getAttribute('body', 'data-progress'));
   await page.locator('#view').click({ position: { x: 20, y: 20 } });
   await page.waitForFunction(() => /1 fixed region/.test(document.getElementById('fix-count').textContent));
-  await page.waitForFunction((n) => Number(document.body.dataset.progress) > n &&
-    document.body.dataset.state === 'done', runs, { timeout: 30000 });
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done',
+    runs,
+    { timeout: 30000 },
+  );
   const before = await canvasPixels(page, '#view');
   const regions = await page.getAttribute('body', 'data-regions');
 
@@ -90,8 +109,13 @@ test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s;
     await page.click('#cancel');
     // Stopped: the Cancel button is gone and the page says so, and the page
     // answers (its thread never waited on the engine).
-    await page.waitForFunction(() => document.getElementById('cancel').hidden &&
-      /Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 5000 });
+    await page.waitForFunction(
+      () =>
+        document.getElementById('cancel').hidden &&
+        /Cancelled/.test(document.getElementById('status').textContent),
+      null,
+      { timeout: 5000 },
+    );
     const ms = Date.now() - t0;
     assert.ok(ms < 1000, `cancel took ${ms} ms`);
     return ms;
@@ -99,24 +123,41 @@ test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s;
 
   // 1. Cancel while the 7300x5470 JPEG (39.9 MP) is being decoded or segmented.
   await openHugePhoto(page, 7300, 5470);
-  await page.waitForFunction(() => /huge\.jpg/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  await page.waitForFunction(() => /huge\.jpg/.test(document.getElementById('status').textContent), null, {
+    timeout: 60000,
+  });
   t.diagnostic(`cancel during decoding: ${await cancelAndTime()} ms`);
   // The previous photo, its segmentation and its fix come back.
-  await page.waitForFunction((n) => document.body.dataset.cancels === '1' && document.body.dataset.state === 'done' &&
-    document.getElementById('view').width === 451 && document.body.dataset.regions === n, regions, { timeout: 60000 });
+  await page.waitForFunction(
+    (n) =>
+      document.body.dataset.cancels === '1' &&
+      document.body.dataset.state === 'done' &&
+      document.getElementById('view').width === 451 &&
+      document.body.dataset.regions === n,
+    regions,
+    { timeout: 60000 },
+  );
   assert.match(await page.textContent('#fix-count'), /1 fixed region/);
   const restored = await canvasPixels(page, '#view');
-  const fixedPx = (20 * 451 / (await page.locator('#view').boundingBox()).width) | 0;
+  const fixedPx = ((20 * 451) / (await page.locator('#view').boundingBox()).width) | 0;
   assert.equal(restored.data[(fixedPx * 451 + fixedPx) * 4], before.data[(fixedPx * 451 + fixedPx) * 4]);
   assert.ok(await page.isHidden('#error'), await page.textContent('#error'));
 
   // 2. Cancel once the huge photo is decoded and its segmentation is running.
   await openHugePhoto(page, 7300, 5470);
   await page.waitForSelector('body[data-state="segmenting"]', { timeout: 120000 });
-  await page.waitForFunction(() => /huge\.jpg: 7300×5470/.test(document.getElementById('status').textContent));
+  await page.waitForFunction(() =>
+    /huge\.jpg: 7300×5470/.test(document.getElementById('status').textContent),
+  );
   t.diagnostic(`cancel during segmentation: ${await cancelAndTime()} ms`);
-  await page.waitForFunction(() => document.body.dataset.cancels === '2' && document.body.dataset.state === 'done' &&
-    document.getElementById('view').width === 451, null, { timeout: 60000 });
+  await page.waitForFunction(
+    () =>
+      document.body.dataset.cancels === '2' &&
+      document.body.dataset.state === 'done' &&
+      document.getElementById('view').width === 451,
+    null,
+    { timeout: 60000 },
+  );
   assert.match(await page.textContent('#fix-count'), /1 fixed region/);
   assert.ok(await page.isHidden('#error'), await page.textContent('#error'));
   assert.deepEqual(problems, []);
@@ -129,35 +170,59 @@ test('studio: a preset sets the sliders and changes the result; Reset to default
   const before = await canvasPixels(page, '#view');
   const progress = Number(await page.getAttribute('body', 'data-progress'));
   await page.selectOption('#preset', 'Colour, boundary, 86% black');
-  await page.waitForFunction((n) => Number(document.body.dataset.progress) > n &&
-    document.body.dataset.state === 'done', progress, { timeout: 60000 });
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done',
+    progress,
+    { timeout: 60000 },
+  );
   assert.equal(await value('w-area'), '1');
   assert.equal(await value('target-area'), '0.86');
   assert.equal(await value('w-alike'), '1');
   const after = await canvasPixels(page, '#view');
-  let black0 = 0, black1 = 0;
-  for (let i = 0; i < after.data.length; i += 4) { black0 += before.data[i] === 0; black1 += after.data[i] === 0; }
+  let black0 = 0,
+    black1 = 0;
+  for (let i = 0; i < after.data.length; i += 4) {
+    black0 += before.data[i] === 0;
+    black1 += after.data[i] === 0;
+  }
   // The paper's 86%-black preset really darkens the picture.
-  assert.ok(black1 / (after.width * after.height) > 0.7, `black share ${black1 / (after.width * after.height)}`);
+  assert.ok(
+    black1 / (after.width * after.height) > 0.7,
+    `black share ${black1 / (after.width * after.height)}`,
+  );
   assert.ok(black1 > black0);
   await page.click('#reset');
-  await page.waitForFunction(() => document.querySelector('[data-param="w-area"] input[type=number]').value === '0');
+  await page.waitForFunction(
+    () => document.querySelector('[data-param="w-area"] input[type=number]').value === '0',
+  );
   assert.equal(await value('target-area'), '0.5');
   assert.deepEqual(problems, []);
 });
 
-test('studio: the abstraction mode\'s settings travel in the settings file and the link; bad ones are refused', async (t) => {
+test("studio: the abstraction mode's settings travel in the settings file and the link; bad ones are refused", async (t) => {
   const { page, origin, problems } = await openApp(t);
   await waitDone(page);
   const absValue = (p, name) => p.inputValue(`#abstract-params [data-param="${name}"] input[type=number]`);
-  const file = (obj) => ({ name: 'look.json', mimeType: 'application/json',
-    buffer: Buffer.from(JSON.stringify({ format: 'wholetone-settings', version: 1, values: { 'w-opp': 0.6 }, ...obj })) });
+  const file = (obj) => ({
+    name: 'look.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(
+      JSON.stringify({ format: 'wholetone-settings', version: 1, values: { 'w-opp': 0.6 }, ...obj }),
+    ),
+  });
   // Imported from a file: the abstraction control shows it, the thresholding value too.
   await page.setInputFiles('#import-settings', file({ abstract: { values: { 'rdp-epsilon': 7.5 } } }));
-  await page.waitForFunction(() => document.querySelector('#abstract-params [data-param="rdp-epsilon"] input[type=number]').value === '7.5');
+  await page.waitForFunction(
+    () =>
+      document.querySelector('#abstract-params [data-param="rdp-epsilon"] input[type=number]').value ===
+      '7.5',
+  );
   assert.equal(await page.inputValue('[data-param="w-opp"] input[type=number]'), '0.6');
   // Out of range: refused with a message, nothing changes.
-  await page.setInputFiles('#import-settings', file({ values: { 'w-opp': 0.9 }, abstract: { values: { 'rdp-epsilon': -1 } } }));
+  await page.setInputFiles(
+    '#import-settings',
+    file({ values: { 'w-opp': 0.9 }, abstract: { values: { 'rdp-epsilon': -1 } } }),
+  );
   await page.waitForSelector('#error:not([hidden])');
   assert.match(await page.textContent('#error'), /abstraction parameter 'rdp-epsilon'.*unchanged/);
   assert.equal(await absValue(page, 'rdp-epsilon'), '7.5');

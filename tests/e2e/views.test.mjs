@@ -12,32 +12,54 @@ import { fixtures, root, loadModule } from '../node/support.mjs';
 const M = await loadModule();
 
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
-const runs = async (page) => Number(await page.getAttribute('body', 'data-abstract-runs') || 0);
-const waitRuns = (page, n, timeout = 20000) => page.waitForFunction(
-  (k) => Number(document.body.dataset.abstractRuns || 0) >= k && document.body.dataset.abstractState === 'done', n, { timeout });
+const runs = async (page) => Number((await page.getAttribute('body', 'data-abstract-runs')) || 0);
+const waitRuns = (page, n, timeout = 20000) =>
+  page.waitForFunction(
+    (k) =>
+      Number(document.body.dataset.abstractRuns || 0) >= k && document.body.dataset.abstractState === 'done',
+    n,
+    { timeout },
+  );
 
 // 8-bit PNG (grey, RGB or RGBA, non-interlaced) -> {width, height, data: RGBA}.
 function decodePng(buf) {
-  let off = 8, w = 0, h = 0, ct = 0;
+  let off = 8,
+    w = 0,
+    h = 0,
+    ct = 0;
   const idat = [];
   while (off < buf.length) {
-    const len = buf.readUInt32BE(off), type = buf.toString('ascii', off + 4, off + 8);
+    const len = buf.readUInt32BE(off),
+      type = buf.toString('ascii', off + 4, off + 8);
     const d = buf.subarray(off + 8, off + 8 + len);
-    if (type === 'IHDR') { w = d.readUInt32BE(0); h = d.readUInt32BE(4); assert.equal(d[8], 8); ct = d[9]; assert.equal(d[12], 0); }
+    if (type === 'IHDR') {
+      w = d.readUInt32BE(0);
+      h = d.readUInt32BE(4);
+      assert.equal(d[8], 8);
+      ct = d[9];
+      assert.equal(d[12], 0);
+    }
     if (type === 'IDAT') idat.push(d);
     off += 12 + len;
   }
   const bpp = { 0: 1, 2: 3, 6: 4 }[ct];
   assert.ok(bpp, `colour type ${ct}`);
-  const raw = inflateSync(Buffer.concat(idat)), stride = w * bpp, out = new Uint8Array(stride * h);
+  const raw = inflateSync(Buffer.concat(idat)),
+    stride = w * bpp,
+    out = new Uint8Array(stride * h);
   for (let y = 0; y < h; ++y) {
     const f = raw[y * (stride + 1)];
     for (let x = 0; x < stride; ++x) {
       const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= bpp ? out[y * stride + x - bpp] : 0, b = y ? out[(y - 1) * stride + x] : 0;
+      const a = x >= bpp ? out[y * stride + x - bpp] : 0,
+        b = y ? out[(y - 1) * stride + x] : 0;
       const c = x >= bpp && y ? out[(y - 1) * stride + x - bpp] : 0;
-      const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
-      out[y * stride + x] = (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
+      const p = a + b - c,
+        pa = Math.abs(p - a),
+        pb = Math.abs(p - b),
+        pc = Math.abs(p - c);
+      out[y * stride + x] =
+        (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
     }
   }
   const data = new Uint8Array(w * h * 4);
@@ -51,7 +73,8 @@ async function canvasPixels(page, selector) {
   const { width, height, b64 } = await page.$eval(selector, (c) => {
     const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
     let bin = '';
-    for (let i = 0; i < d.length; i += 0x8000) bin += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
+    for (let i = 0; i < d.length; i += 0x8000)
+      bin += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
     return { width: c.width, height: c.height, b64: btoa(bin) };
   });
   return { width, height, data: new Uint8Array(Buffer.from(b64, 'base64')) };
@@ -62,7 +85,8 @@ const near = (a, b, tol) => a.every((v, i) => Math.abs(v - b[i]) <= tol);
 test('views: before/after split, zoom with exact click-to-fix, pan, light/dark background', async (t) => {
   const { page, problems } = await openApp(t);
   await waitDone(page);
-  const W = 451, H = 300;
+  const W = 451,
+    H = 300;
 
   // 1. Split at 1:1: screen pixels left of the divider are the original's, right of it the result's.
   await page.click('#zoom-1');
@@ -77,16 +101,33 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
     divider: document.getElementById('split-divider').getBoundingClientRect().toJSON(),
   }));
   assert.equal(Math.round(geo.view.width), W, 'scale 1: one image pixel per screen pixel');
-  const shot = decodePng(await page.screenshot({ clip: { x: Math.ceil(geo.view.x), y: Math.ceil(geo.view.y), width: W - 2, height: H - 2 } }));
-  const ox = Math.ceil(geo.view.x) - geo.view.x, oy = Math.ceil(geo.view.y) - geo.view.y;
+  const shot = decodePng(
+    await page.screenshot({
+      clip: { x: Math.ceil(geo.view.x), y: Math.ceil(geo.view.y), width: W - 2, height: H - 2 },
+    }),
+  );
+  const ox = Math.ceil(geo.view.x) - geo.view.x,
+    oy = Math.ceil(geo.view.y) - geo.view.y;
   const divX = geo.divider.x + geo.divider.width / 2 - Math.ceil(geo.view.x);
-  let left = 0, leftOk = 0, right = 0, rightOk = 0, leftColour = 0;
+  let left = 0,
+    leftOk = 0,
+    right = 0,
+    rightOk = 0,
+    leftColour = 0;
   for (let y = 2; y < shot.height - 2; y += 3)
     for (let x = 2; x < shot.width - 2; x += 3) {
-      if (Math.abs(x - divX) < 18) continue;  // the divider line and its handle
-      const s = px(shot, x, y), ix = Math.round(x + ox), iy = Math.round(y + oy);
-      if (x < divX) { left++; leftOk += near(s, px(original, ix, iy), 6); leftColour += new Set(s).size > 1; }
-      else { right++; rightOk += near(s, px(result, ix, iy), 6); }
+      if (Math.abs(x - divX) < 18) continue; // the divider line and its handle
+      const s = px(shot, x, y),
+        ix = Math.round(x + ox),
+        iy = Math.round(y + oy);
+      if (x < divX) {
+        left++;
+        leftOk += near(s, px(original, ix, iy), 6);
+        leftColour += new Set(s).size > 1;
+      } else {
+        right++;
+        rightOk += near(s, px(result, ix, iy), 6);
+      }
     }
   assert.ok(left > 2000 && right > 2000, `${left} ${right}`);
   assert.ok(leftOk / left > 0.97, `original left of the divider: ${leftOk}/${left}`);
@@ -105,29 +146,41 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
   await page.mouse.move(wrapBox.x + wrapBox.width * 0.25, d.y + d.height / 2, { steps: 4 });
   await page.mouse.up();
   assert.equal(await page.getAttribute('#split-divider', 'aria-valuenow'), '25');
-  assert.match(await page.textContent('#fix-count'), /No fixed regions/, 'dragging the divider fixes nothing');
+  assert.match(
+    await page.textContent('#fix-count'),
+    /No fixed regions/,
+    'dragging the divider fixes nothing',
+  );
   await page.click('#split-toggle');
 
   // 2. Zoom with the wheel around image pixel (300, 100), then click it: the fix lands on that pixel.
   await page.click('#zoom-fit');
   const screenOf = async (x, y) => {
     const b = await page.locator('#view').boundingBox();
-    return { x: b.x + (x + 0.5) * b.width / W, y: b.y + (y + 0.5) * b.height / H, scale: b.width / W };
+    return { x: b.x + ((x + 0.5) * b.width) / W, y: b.y + ((y + 0.5) * b.height) / H, scale: b.width / W };
   };
   const fitPos = await screenOf(300, 100);
   await page.mouse.move(fitPos.x, fitPos.y);
   for (let i = 0; i < 4; ++i) await page.mouse.wheel(0, -200);
-  await page.waitForFunction((s) => Number(document.getElementById('drop').dataset.scale) > s * 3, fitPos.scale);
+  await page.waitForFunction(
+    (s) => Number(document.getElementById('drop').dataset.scale) > s * 3,
+    fitPos.scale,
+  );
   const zoomed = await screenOf(300, 100);
   assert.ok(zoomed.scale > fitPos.scale * 3, `scale ${fitPos.scale} -> ${zoomed.scale}`);
-  assert.ok(Math.abs(zoomed.x - fitPos.x) < zoomed.scale && Math.abs(zoomed.y - fitPos.y) < zoomed.scale,
-    'the wheel zooms around the pointer');
+  assert.ok(
+    Math.abs(zoomed.x - fitPos.x) < zoomed.scale && Math.abs(zoomed.y - fitPos.y) < zoomed.scale,
+    'the wheel zooms around the pointer',
+  );
   const since = Number(await page.getAttribute('body', 'data-progress'));
   await page.mouse.click(zoomed.x, zoomed.y);
   await page.waitForFunction(() => /1 fixed region/.test(document.getElementById('fix-count').textContent));
   const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('wholetone-settings')).fixes);
   assert.deepEqual(saved, [{ x: 300, y: 100, value: 'black' }]);
-  await page.waitForFunction((k) => Number(document.body.dataset.progress) > k && document.body.dataset.state === 'done', since);
+  await page.waitForFunction(
+    (k) => Number(document.body.dataset.progress) > k && document.body.dataset.state === 'done',
+    since,
+  );
   assert.equal(px(await canvasPixels(page, '#view'), 300, 100)[0], 0, 'the fixed region is black');
   const marks = await canvasPixels(page, '#marks');
   assert.ok(marks.data[(100 * W + 300) * 4 + 3] > 0, 'the mark is drawn on that pixel');
@@ -141,8 +194,10 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
   await page.mouse.up();
   await page.keyboard.up(' ');
   const moved = await page.locator('#view').boundingBox();
-  assert.ok(Math.abs(moved.x - held.x + 60) <= 1 && Math.abs(moved.y - held.y + 30) <= 1,
-    `space-panned by ${moved.x - held.x}, ${moved.y - held.y}`);
+  assert.ok(
+    Math.abs(moved.x - held.x + 60) <= 1 && Math.abs(moved.y - held.y + 30) <= 1,
+    `space-panned by ${moved.x - held.x}, ${moved.y - held.y}`,
+  );
   await page.click('#pan-tool');
   const before = await page.locator('#view').boundingBox();
   await page.mouse.move(wrapBox.x + 300, wrapBox.y + 200);
@@ -150,10 +205,15 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
   await page.mouse.move(wrapBox.x + 380, wrapBox.y + 250, { steps: 5 });
   await page.mouse.up();
   const after = await page.locator('#view').boundingBox();
-  assert.ok(Math.abs(after.x - before.x - 80) <= 1 && Math.abs(after.y - before.y - 50) <= 1,
-    `panned by ${after.x - before.x}, ${after.y - before.y}`);
+  assert.ok(
+    Math.abs(after.x - before.x - 80) <= 1 && Math.abs(after.y - before.y - 50) <= 1,
+    `panned by ${after.x - before.x}, ${after.y - before.y}`,
+  );
   assert.match(await page.textContent('#fix-count'), /1 fixed region/, 'panning fixes nothing');
-  assert.equal((await page.evaluate(() => JSON.parse(localStorage.getItem('wholetone-settings')).fixes)).length, 1);
+  assert.equal(
+    (await page.evaluate(() => JSON.parse(localStorage.getItem('wholetone-settings')).fixes)).length,
+    1,
+  );
   await page.click('#pan-tool');
   // Keyboard: 0 fits, + zooms.
   await page.focus('#view');
@@ -165,26 +225,38 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
   // Touch: a two-finger pinch zooms (and is not a tap that fixes).
   await page.keyboard.press('0');
   const cdp = await page.context().newCDPSession(page);
-  const cx = wrapBox.x + wrapBox.width / 2, cy = wrapBox.y + wrapBox.height / 2;
-  const fingers = (d) => [{ x: cx - d, y: cy, id: 1 }, { x: cx + d, y: cy, id: 2 }];
+  const cx = wrapBox.x + wrapBox.width / 2,
+    cy = wrapBox.y + wrapBox.height / 2;
+  const fingers = (d) => [
+    { x: cx - d, y: cy, id: 1 },
+    { x: cx + d, y: cy, id: 2 },
+  ];
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: fingers(50) });
-  for (let d = 60; d <= 150; d += 10) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: fingers(d) });
+  for (let d = 60; d <= 150; d += 10)
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: fingers(d) });
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
   const pinched = Number(await page.getAttribute('#drop', 'data-scale'));
   assert.ok(Math.abs(pinched / fitScale - 3) < 0.1, `pinch x3: ${fitScale} -> ${pinched}`);
   assert.match(await page.textContent('#fix-count'), /1 fixed region/, 'a pinch fixes nothing');
 
   // 4. Dark background, kept across a reload.
-  const bg = () => page.evaluate(() => [getComputedStyle(document.body).backgroundColor,
-    getComputedStyle(document.getElementById('drop')).backgroundColor]);
+  const bg = () =>
+    page.evaluate(() => [
+      getComputedStyle(document.body).backgroundColor,
+      getComputedStyle(document.getElementById('drop')).backgroundColor,
+    ]);
   const light = await bg();
   await page.click('#background-toggle');
   const dark = await bg();
-  const lum = (c) => c.match(/\d+/g).slice(0, 3).reduce((a, v) => a + Number(v), 0);
+  const lum = (c) =>
+    c
+      .match(/\d+/g)
+      .slice(0, 3)
+      .reduce((a, v) => a + Number(v), 0);
   assert.ok(lum(light[0]) > 600 && lum(dark[0]) < 150, `${light[0]} -> ${dark[0]}`);
   assert.ok(lum(dark[1]) < lum(light[1]), 'the picture background is darker too');
   await page.reload();
-  await page.waitForSelector('[data-param="method"]');  // the page is up (no need to wait for the run)
+  await page.waitForSelector('[data-param="method"]'); // the page is up (no need to wait for the run)
   assert.deepEqual(await bg(), dark);
   assert.equal(await page.getAttribute('#background-toggle', 'aria-pressed'), 'true');
   await page.click('#background-toggle');
@@ -198,15 +270,20 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   await page.setInputFiles('#file', path.join(fixtures, 'small.png'));
   await page.waitForFunction(() => document.getElementById('view').width === 64);
   await waitDone(page);
-  const photo = await canvasPixels(page, '#split-original');  // the engine's decoded photo
+  const photo = await canvasPixels(page, '#split-original'); // the engine's decoded photo
   assert.equal(photo.width, 64);
 
   // Mode switch: the abstraction's controls come from the registry group "regiongrowth".
   await page.check('input[name=mode][value=abstract]');
   assert.equal(await page.isVisible('#energy-controls'), false, 'thresholding controls are hidden');
-  const styles = await page.$$eval('#abstract-controls [data-param=style] option', (o) => o.map((x) => x.value));
+  const styles = await page.$$eval('#abstract-controls [data-param=style] option', (o) =>
+    o.map((x) => x.value),
+  );
   assert.deepEqual(styles, ['modal', 'rdp', 'fourier', 'bw', 'palette']);
-  assert.equal(await page.getAttribute('#abstract-controls [data-param=hops] input[type=range]', 'max'), '255');
+  assert.equal(
+    await page.getAttribute('#abstract-controls [data-param=hops] input[type=range]', 'max'),
+    '255',
+  );
   await waitRuns(page, 1);
   const modal = await canvasPixels(page, '#view');
   assert.equal(modal.width, 64);
@@ -221,15 +298,19 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   // machine's Chromium reports its cores); the PNG is byte for byte the
   // one-lane result of the same module in node.
   const lanes = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
-  if (lanes > 1) assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+  if (lanes > 1)
+    assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
   t.diagnostic(`abstraction lanes in the page: ${lanes}`);
-  assert.ok(Buffer.from(M.abstract(readFileSync(path.join(fixtures, 'small.png')), 'modal', {}).png).equals(pngBytes),
-    'the lanes give the one-lane PNG');
+  assert.ok(
+    Buffer.from(M.abstract(readFileSync(path.join(fixtures, 'small.png')), 'modal', {}).png).equals(pngBytes),
+    'the lanes give the one-lane PNG',
+  );
   assert.equal(await page.isDisabled('#abstract-export-svg'), true, 'no SVG for modal colours');
 
   // The before/after split works in this mode too (the divider drags; the picture is not clickable).
   await page.click('#split-toggle');
-  const wb = await page.locator('#drop').boundingBox(), db = await page.locator('#split-divider').boundingBox();
+  const wb = await page.locator('#drop').boundingBox(),
+    db = await page.locator('#split-divider').boundingBox();
   await page.mouse.move(db.x + db.width / 2, db.y + db.height / 2);
   await page.mouse.down();
   await page.mouse.move(wb.x + wb.width * 0.3, db.y + db.height / 2, { steps: 3 });
@@ -245,7 +326,11 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
     await waitRuns(page, ++n);
     const img = await canvasPixels(page, '#view');
     assert.match(await page.textContent('#abstract-status'), new RegExp(`^${style}: `));
-    if (style === 'bw') assert.ok(img.data.every((v, i) => i % 4 === 3 || v === 0 || v === 255), 'black and white');
+    if (style === 'bw')
+      assert.ok(
+        img.data.every((v, i) => i % 4 === 3 || v === 0 || v === 255),
+        'black and white',
+      );
     if (style === 'rdp' || style === 'fourier') {
       const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#abstract-export-svg')]);
       const svg = readFileSync(await dl.path(), 'utf8');
@@ -254,8 +339,13 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
       assert.doesNotMatch(svg, /<script/i);
       assert.match(dl.suggestedFilename(), new RegExp(`small-abstract-${style}\\.svg`));
       // Grown in lanes that traced their own contours: the one-lane SVG exactly.
-      if (lanes > 1) assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
-      assert.equal(svg, M.abstract(readFileSync(path.join(fixtures, 'small.png')), style, {}).svg, `${style}: the one-lane SVG`);
+      if (lanes > 1)
+        assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+      assert.equal(
+        svg,
+        M.abstract(readFileSync(path.join(fixtures, 'small.png')), style, {}).svg,
+        `${style}: the one-lane SVG`,
+      );
     }
   }
   // A slider change re-runs; an out-of-range typed value is refused and the control goes back.
@@ -281,7 +371,8 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   assert.equal(swatches.length, 6, 'palette-k defaults to 6');
   const pal = await canvasPixels(page, '#view');
   const hex = (i) => '#' + [0, 1, 2].map((c) => pal.data[i + c].toString(16).padStart(2, '0')).join('');
-  for (let i = 0; i < pal.data.length; i += 4) assert.ok(swatches.includes(hex(i)), `${hex(i)} not in ${swatches}`);
+  for (let i = 0; i < pal.data.length; i += 4)
+    assert.ok(swatches.includes(hex(i)), `${hex(i)} not in ${swatches}`);
   await page.fill('#abstract-controls [data-param=palette-k] input[type=number]', '3');
   await page.dispatchEvent('#abstract-controls [data-param=palette-k] input[type=number]', 'change');
   await waitRuns(page, ++n);
@@ -291,7 +382,10 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   // A bad reference image: an error, and the current result and reference stay.
   await page.setInputFiles('#abstract-reference', path.join(fixtures, 'bad/truncated.png'));
   await page.waitForSelector('body[data-abstract-state="error"]');
-  assert.match(await page.textContent('#error'), /reference image: truncated or corrupt png.*previous result is kept/);
+  assert.match(
+    await page.textContent('#error'),
+    /reference image: truncated or corrupt png.*previous result is kept/,
+  );
   assert.deepEqual(await canvasPixels(page, '#view'), pal3);
   assert.match(await page.textContent('#abstract-reference-name'), /coffee\.png/);
 
@@ -304,20 +398,35 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   await page.setInputFiles('#file', path.join(root, 'web/samples/chelsea.png'));
   await page.waitForSelector('body[data-abstract-state="running"]');
   await page.waitForTimeout(300);
-  assert.equal(await page.getAttribute('body', 'data-abstract-state'), 'running', 'still running after 300 ms');
+  assert.equal(
+    await page.getAttribute('body', 'data-abstract-state'),
+    'running',
+    'still running after 300 ms',
+  );
   // The worker reports the regions grown while the one engine call goes on.
-  await page.waitForFunction(() => Number(document.body.dataset.abstractProgress) >= 1 &&
-    /\d+ % of the regions grown \(\d+ of \d+\)/.test(document.getElementById('abstract-status').textContent),
-  null, { timeout: 10000 });
+  await page.waitForFunction(
+    () =>
+      Number(document.body.dataset.abstractProgress) >= 1 &&
+      /\d+ % of the regions grown \(\d+ of \d+\)/.test(
+        document.getElementById('abstract-status').textContent,
+      ),
+    null,
+    { timeout: 10000 },
+  );
   t.diagnostic(`progress shown: ${await page.textContent('#abstract-status')}`);
   assert.equal(await page.getAttribute('body', 'data-abstract-state'), 'running');
   const t0 = Date.now();
   await page.click('#abstract-cancel');
   // Stopped within 1 s: the page says so, Cancel is gone and the page answers (its thread
   // never waits on the engine); the new worker then restores photo and settings.
-  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled' &&
-    document.getElementById('abstract-cancel').hidden &&
-    /Cancelled after/.test(document.getElementById('abstract-status').textContent), null, { timeout: 5000 });
+  await page.waitForFunction(
+    () =>
+      document.body.dataset.abstractState === 'cancelled' &&
+      document.getElementById('abstract-cancel').hidden &&
+      /Cancelled after/.test(document.getElementById('abstract-status').textContent),
+    null,
+    { timeout: 5000 },
+  );
   const usableMs = Date.now() - t0;
   assert.ok(usableMs < 1000, `cancel took ${usableMs} ms`);
   t.diagnostic(`abstraction cancelled in ${usableMs} ms`);
@@ -332,8 +441,13 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   // And back to thresholding, which finishes on the new photo.
   await page.check('input[name=mode][value=threshold]');
   // (If the photo's own segmentation was still running, Cancel went back to the previous photo.)
-  await page.waitForFunction(() => document.body.dataset.state === 'done' &&
-    document.getElementById('view').width === document.getElementById('split-original').width, null, { timeout: 30000 });
+  await page.waitForFunction(
+    () =>
+      document.body.dataset.state === 'done' &&
+      document.getElementById('view').width === document.getElementById('split-original').width,
+    null,
+    { timeout: 30000 },
+  );
   assert.ok([451, 64].includes(await page.$eval('#view', (c) => c.width)));
   const bw = await canvasPixels(page, '#view');
   assert.ok(bw.data.every((v, i) => i % 4 === 3 || v === 0 || v === 255));

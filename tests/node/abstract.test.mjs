@@ -20,24 +20,36 @@ const reference = readFileSync(path.join(root, 'web/samples/coffee.png'));
 
 // RGBA pixels of an 8-bit RGBA PNG written by the engine (filter types 0-4).
 function pngPixels(buf) {
-  let off = 8, w = 0;
+  let off = 8,
+    w = 0;
   const idat = [];
   while (off < buf.length) {
-    const len = buf.readUInt32BE(off), type = buf.toString('ascii', off + 4, off + 8);
-    if (type === 'IHDR') { w = buf.readUInt32BE(off + 8); assert.equal(buf[off + 17], 6, 'RGBA'); }
+    const len = buf.readUInt32BE(off),
+      type = buf.toString('ascii', off + 4, off + 8);
+    if (type === 'IHDR') {
+      w = buf.readUInt32BE(off + 8);
+      assert.equal(buf[off + 17], 6, 'RGBA');
+    }
     if (type === 'IDAT') idat.push(buf.subarray(off + 8, off + 8 + len));
     off += 12 + len;
   }
-  const raw = inflateSync(Buffer.concat(idat)), stride = 4 * w, h = raw.length / (stride + 1);
+  const raw = inflateSync(Buffer.concat(idat)),
+    stride = 4 * w,
+    h = raw.length / (stride + 1);
   const out = new Uint8Array(stride * h);
   for (let y = 0; y < h; ++y) {
     const f = raw[y * (stride + 1)];
     for (let x = 0; x < stride; ++x) {
       const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= 4 ? out[y * stride + x - 4] : 0, b = y ? out[(y - 1) * stride + x] : 0;
+      const a = x >= 4 ? out[y * stride + x - 4] : 0,
+        b = y ? out[(y - 1) * stride + x] : 0;
       const c = x >= 4 && y ? out[(y - 1) * stride + x - 4] : 0;
-      const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
-      out[y * stride + x] = (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
+      const p = a + b - c,
+        pa = Math.abs(p - a),
+        pb = Math.abs(p - b),
+        pc = Math.abs(p - c);
+      out[y * stride + x] =
+        (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
     }
   }
   return out;
@@ -55,8 +67,12 @@ test('abstract: every style renders the photo, PNG = pixels, SVG for rdp/fourier
     assert.ok(r.report.timings.abstract >= 0);
     // Regions stopped early (they own no pixel) are counted; the outline
     // styles grow every region in full.
-    assert.ok(Number.isInteger(r.report.hiddenRegions) && r.report.hiddenRegions >= 0 &&
-      r.report.hiddenRegions <= r.report.regionsBeforeFlattening, JSON.stringify(r.report));
+    assert.ok(
+      Number.isInteger(r.report.hiddenRegions) &&
+        r.report.hiddenRegions >= 0 &&
+        r.report.hiddenRegions <= r.report.regionsBeforeFlattening,
+      JSON.stringify(r.report),
+    );
     if (style === 'rdp' || style === 'fourier') assert.equal(r.report.hiddenRegions, 0);
     if (style === 'rdp' || style === 'fourier') {
       assert.match(r.svg, /<svg[^>]*viewBox="0 0 64 43"/);
@@ -80,9 +96,20 @@ test('abstract: every style renders the photo, PNG = pixels, SVG for rdp/fourier
 test('abstract: same result as the native CLI (determinism across targets)', (t) => {
   const dir = mkdtempSync(path.join(tmpdir(), 'wt-abs-'));
   t.after(() => rmSync(dir, { recursive: true, force: true }));
-  const out = path.join(dir, 'rdp.png'), svg = path.join(dir, 'rdp.svg');
-  const cli = runCli('native', ['abstract', path.join(fixtures, 'small.png'), '--style', 'rdp',
-    '--rdp-epsilon', '2', '-o', out, '--svg', svg]);
+  const out = path.join(dir, 'rdp.png'),
+    svg = path.join(dir, 'rdp.svg');
+  const cli = runCli('native', [
+    'abstract',
+    path.join(fixtures, 'small.png'),
+    '--style',
+    'rdp',
+    '--rdp-epsilon',
+    '2',
+    '-o',
+    out,
+    '--svg',
+    svg,
+  ]);
   assert.equal(cli.status, 0, cli.stderr.toString());
   const r = M.abstract(small, 'rdp', { 'rdp-epsilon': 2 });
   assert.deepEqual(pngPixels(readFileSync(out)), r.pixels);
@@ -95,7 +122,8 @@ test('abstract: growth-threads splits the work, not the result (native threads =
   const dir = mkdtempSync(path.join(tmpdir(), 'wt-lanes-'));
   t.after(() => rmSync(dir, { recursive: true, force: true }));
   // Chelsea at 150x100: 125 regions, most of them hidden (stopped early).
-  const photo = path.join(dir, 'chelsea-150.png'), out = path.join(dir, 'lanes.png');
+  const photo = path.join(dir, 'chelsea-150.png'),
+    out = path.join(dir, 'lanes.png');
   const rs = runCli('native', ['resize', path.join(root, 'web/samples/chelsea.png'), '150x100', '-o', photo]);
   assert.equal(rs.status, 0, rs.stderr.toString());
   const cli = runCli('native', ['abstract', photo, '--growth-threads', '3', '-o', out, '--json']);
@@ -110,8 +138,10 @@ test('abstract: growth-threads splits the work, not the result (native threads =
   assert.equal(three.report.hiddenRegions, rep.regions.hiddenRegions);
   assert.ok(one.report.hiddenRegions > 0, 'the early stop is exercised');
   assert.ok(three.report.pixelsVisited >= one.report.pixelsVisited, 'lanes stop hidden regions later');
-  assert.throws(() => M.abstract(small, 'modal', { 'growth-threads': 0 }),
-    (e) => e instanceof Error && /growth-threads/.test(e.message));
+  assert.throws(
+    () => M.abstract(small, 'modal', { 'growth-threads': 0 }),
+    (e) => e instanceof Error && /growth-threads/.test(e.message),
+  );
 });
 
 test('abstract: onProgress reports regions grown, in order, ending at the total', () => {
@@ -122,9 +152,17 @@ test('abstract: onProgress reports regions grown, in order, ending at the total'
   for (let i = 1; i < calls.length; ++i) assert.ok(calls[i][0] > calls[i - 1][0]);
   // A throwing callback: its error comes out after the engine returns, as is.
   const oops = new Error('listener failed');
-  assert.throws(() => M.abstract(small, 'modal', {}, undefined, () => { throw oops; }), (e) => e === oops);
-  assert.throws(() => M.abstract(small, 'modal', {}, undefined, 42),
-    (e) => e instanceof Error && /progress callback must be a function/.test(e.message));
+  assert.throws(
+    () =>
+      M.abstract(small, 'modal', {}, undefined, () => {
+        throw oops;
+      }),
+    (e) => e === oops,
+  );
+  assert.throws(
+    () => M.abstract(small, 'modal', {}, undefined, 42),
+    (e) => e instanceof Error && /progress callback must be a function/.test(e.message),
+  );
   assert.equal(M.abstract(small, 'modal', {}).width, 64, 'the module still works');
 });
 
@@ -132,7 +170,10 @@ test('abstract: RGBA input, session photo, style from values', () => {
   const img = M.decodeImage(small);
   const a = M.abstract({ pixels: img.pixels, width: 64, height: 43 }, null, { style: 'bw' });
   const s = new M.Session();
-  assert.throws(() => s.abstract('bw', null, null), (e) => e instanceof Error && /no photo loaded/.test(e.message));
+  assert.throws(
+    () => s.abstract('bw', null, null),
+    (e) => e instanceof Error && /no photo loaded/.test(e.message),
+  );
   s.loadImage(small);
   const b = s.abstract('bw', {}, null);
   assert.equal(a.report.style, 'bw');
@@ -142,11 +183,20 @@ test('abstract: RGBA input, session photo, style from values', () => {
 
 test('abstract: bad input is a JS Error with the engine message', () => {
   const cases = [
-    [() => M.abstract(small, 'watercolour'), /style must be one of modal\|rdp\|fourier\|bw\|palette, not 'watercolour'/],
+    [
+      () => M.abstract(small, 'watercolour'),
+      /style must be one of modal\|rdp\|fourier\|bw\|palette, not 'watercolour'/,
+    ],
     [() => M.abstract(small, 'palette', { 'palette-k': 0 }, reference), /palette-k.*outside its range/],
     [() => M.abstract(small, 'palette', { 'palette-k': -3 }, reference), /palette-k/],
-    [() => M.abstract(small, 'palette', {}, new Uint8Array([1, 2, 3, 4])), /^reference image: not a recognised image/],
-    [() => M.abstract(small, 'palette', {}, readFileSync(path.join(fixtures, 'bad/truncated.png'))), /^reference image: truncated or corrupt png/],
+    [
+      () => M.abstract(small, 'palette', {}, new Uint8Array([1, 2, 3, 4])),
+      /^reference image: not a recognised image/,
+    ],
+    [
+      () => M.abstract(small, 'palette', {}, readFileSync(path.join(fixtures, 'bad/truncated.png'))),
+      /^reference image: truncated or corrupt png/,
+    ],
     [() => M.abstract(small, 'palette'), /palette style needs a reference image/],
     [() => M.abstract(small, 'modal', { hops: 0 }), /hops/],
     [() => M.abstract(small, 'modal', { 'no-such': 1 }), /unknown parameter 'no-such'/],
@@ -155,8 +205,7 @@ test('abstract: bad input is a JS Error with the engine message', () => {
     [() => M.abstract({ pixels: new Uint8Array(5), width: 2, height: 2 }, 'modal'), /expected 16/],
     [() => M.abstract(small, 42), /style must be a string/],
   ];
-  for (const [f, re] of cases)
-    assert.throws(f, (e) => e instanceof Error && re.test(e.message), re.source);
+  for (const [f, re] of cases) assert.throws(f, (e) => e instanceof Error && re.test(e.message), re.source);
 });
 
 test('worker: abstract request replies with pixels, PNG, SVG and report; errors leave the session usable', () => {
@@ -175,7 +224,9 @@ test('worker: abstract request replies with pixels, PNG, SVG and report; errors 
   // end with every region grown.
   const prog = out.slice(before, -1).filter((m) => m.type === 'abstractProgress');
   assert.ok(prog.length >= 1, 'progress was reported');
-  assert.ok(prog.every((m) => m.id === 0 && m.request === r.id && m.total === r.report.regionsBeforeFlattening));
+  assert.ok(
+    prog.every((m) => m.id === 0 && m.request === r.id && m.total === r.report.regionsBeforeFlattening),
+  );
   assert.deepEqual([prog.at(-1).done, prog.at(-1).total], [r.report.seeds, r.report.seeds]);
   assert.equal(r.pixels.byteLength, 64 * 43 * 4);
   assert.ok(r.png instanceof ArrayBuffer && r.png.byteLength > 100);
@@ -189,7 +240,11 @@ test('worker: abstract request replies with pixels, PNG, SVG and report; errors 
   assert.match(out.at(-1).message, /style must be one of/);
   req('abstract', { style: 'bw', values: 'hops=3' });
   assert.match(out.at(-1).message, /values must be an object/);
-  req('abstract', { style: 'palette', values: { 'palette-k': 2 }, reference: new Uint8Array(reference).buffer });
+  req('abstract', {
+    style: 'palette',
+    values: { 'palette-k': 2 },
+    reference: new Uint8Array(reference).buffer,
+  });
   assert.equal(out.at(-1).type, 'abstracted');
   assert.equal(out.at(-1).report.palette.colours.length, 2);
   // The thresholding session still works after all this.
@@ -206,17 +261,23 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
     count: 3,
     run(request, onProgress) {
       return new Promise((resolve, reject) => {
-        const go = () => createLaneCore(M, (m) => {
-          if (m.type === 'progress') onProgress(m.done, m.total);
-          else if (m.type === 'lane') resolve(m.result);
-          else reject(new Error(m.message));
-        }).handle(Object.assign({ id: 1 }, request));
-        if (hold) hold.push(go); else go();
+        const go = () =>
+          createLaneCore(M, (m) => {
+            if (m.type === 'progress') onProgress(m.done, m.total);
+            else if (m.type === 'lane') resolve(m.result);
+            else reject(new Error(m.message));
+          }).handle(Object.assign({ id: 1 }, request));
+        if (hold) hold.push(go);
+        else go();
       });
     },
   };
   const out = [];
-  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, { schedule: () => {}, frameMs: 0, lanes });
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: () => {},
+    frameMs: 0,
+    lanes,
+  });
   const plain = createWorkerCore(M, () => {}, Protocol, { schedule: () => {}, frameMs: 0 });
   let id = 1;
   const ask = async (type, fields) => {
@@ -257,14 +318,18 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
   const held = hold;
   hold = null;
   held.forEach((go) => go());
-  for (let i = 0; i < 200 && !out.some((m) => m.id === n); ++i) await new Promise((res) => setTimeout(res, 5));
+  for (let i = 0; i < 200 && !out.some((m) => m.id === n); ++i)
+    await new Promise((res) => setTimeout(res, 5));
   r = out.find((m) => m.id === n);
   assert.equal(r.type, 'error');
   assert.match(r.message, /photo changed/);
   // Lane workers that cannot run: the worker grows it in one lane itself, and
   // keeps to one lane afterwards.
   let tries = 0;
-  lanes.run = () => { ++tries; return Promise.reject(Object.assign(new Error('no workers here'), { laneWorkerFailed: true })); };
+  lanes.run = () => {
+    ++tries;
+    return Promise.reject(Object.assign(new Error('no workers here'), { laneWorkerFailed: true }));
+  };
   r = await ask('abstract', { style: 'modal', values: {} });
   assert.equal(r.type, 'abstracted', r.message);
   assert.equal(r.report.lanes, 1);
@@ -286,15 +351,24 @@ test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstrac
   assert.deepEqual(a.pixels, M.abstract(small, 'modal', {}).pixels);
   // Outline styles: the lanes carry their traced shapes; same picture and SVG.
   const traced = [0, 1].map((l) => M.abstractLane(small, 'fourier', { 'fourier-coefficients': 5 }, l, L));
-  assert.ok(traced[0].traced && traced[0].shapes.xy instanceof Float64Array && traced[0].shapes.region.length > 0);
+  assert.ok(
+    traced[0].traced && traced[0].shapes.xy instanceof Float64Array && traced[0].shapes.region.length > 0,
+  );
   const f = s.abstractFromLanes('fourier', { 'fourier-coefficients': 5 }, null, traced);
   const f1 = M.abstract(small, 'fourier', { 'fourier-coefficients': 5 });
   assert.deepEqual(f.pixels, f1.pixels);
   assert.equal(f.svg, f1.svg);
   const cut = { ...traced[1], shapes: { ...traced[1].shapes, xy: traced[1].shapes.xy.slice(1) } };
-  assert.throws(() => s.abstractFromLanes('fourier', {}, null, [traced[0], cut]), /shapes' (point counts do not fit|arrays differ)/);
-  const bad = (ls, re) => assert.throws(() => s.abstractFromLanes('modal', {}, null, ls),
-    (e) => e instanceof Error && re.test(e.message), re.source);
+  assert.throws(
+    () => s.abstractFromLanes('fourier', {}, null, [traced[0], cut]),
+    /shapes' (point counts do not fit|arrays differ)/,
+  );
+  const bad = (ls, re) =>
+    assert.throws(
+      () => s.abstractFromLanes('modal', {}, null, ls),
+      (e) => e instanceof Error && re.test(e.message),
+      re.source,
+    );
   bad([lanes[0]], /lanes 0\.\.0 of 1/);
   bad([lanes[0], lanes[0]], /each once/);
   bad([lanes[0], { ...lanes[1], owner: [1, 2] }], /'owner' must be a Int32Array/);

@@ -19,7 +19,9 @@ export const SEEDS = [1, 2, 3];
 // Every photo (not the ground-truth label maps) in ../shared/data.
 export function corpusPhotos() {
   if (!dataDir) return [];
-  return readdirSync(dataDir).filter((f) => /\.(jpe?g|png)$/i.test(f) && !/_gt\d+\.png$/.test(f)).sort();
+  return readdirSync(dataDir)
+    .filter((f) => /\.(jpe?g|png)$/i.test(f) && !/_gt\d+\.png$/.test(f))
+    .sort();
 }
 
 function run(kind, args) {
@@ -28,10 +30,15 @@ function run(kind, args) {
   return new Promise((resolve) => {
     const p = spawn(cmd, argv, { cwd: root, env: process.env });
     let stderr = '';
-    p.stderr.on('data', (d) => { stderr += d; });
+    p.stderr.on('data', (d) => {
+      stderr += d;
+    });
     p.stdout.resume();
     const timer = setTimeout(() => p.kill('SIGKILL'), 600000);
-    p.on('close', (status, signal) => { clearTimeout(timer); resolve({ status, signal, stderr }); });
+    p.on('close', (status, signal) => {
+      clearTimeout(timer);
+      resolve({ status, signal, stderr });
+    });
   });
 }
 
@@ -52,27 +59,44 @@ export function defineCorpusTests(photos, extra = {}) {
       t.after(() => rmSync(dir, { recursive: true, force: true }));
       for (const m of SEGMENTERS) {
         const out = path.join(dir, m);
-        await both((o) => ['segment', input, '--method', m, '-o', o + '.png', ...(extra[m] || [])], out, `${photo} ${m}`);
-        assert.ok(readFileSync(out + '-native.png').equals(readFileSync(out + '-wasm.png')),
-          `${photo} segment --method ${m}: native and wasm label PNGs differ`);
+        await both(
+          (o) => ['segment', input, '--method', m, '-o', o + '.png', ...(extra[m] || [])],
+          out,
+          `${photo} ${m}`,
+        );
+        assert.ok(
+          readFileSync(out + '-native.png').equals(readFileSync(out + '-wasm.png')),
+          `${photo} segment --method ${m}: native and wasm label PNGs differ`,
+        );
       }
       for (const seed of SEEDS) {
         const out = path.join(dir, `seed${seed}`);
-        await both((o) => ['threshold', input, '--seed', String(seed), '-o', o + '.png', '--report', o + '.json'],
-          out, `${photo} threshold --seed ${seed}`);
-        assert.ok(readFileSync(out + '-native.png').equals(readFileSync(out + '-wasm.png')),
-          `${photo} threshold --seed ${seed}: native and wasm PNGs differ`);
+        await both(
+          (o) => ['threshold', input, '--seed', String(seed), '-o', o + '.png', '--report', o + '.json'],
+          out,
+          `${photo} threshold --seed ${seed}`,
+        );
+        assert.ok(
+          readFileSync(out + '-native.png').equals(readFileSync(out + '-wasm.png')),
+          `${photo} threshold --seed ${seed}: native and wasm PNGs differ`,
+        );
         const ra = JSON.parse(readFileSync(out + '-native.json', 'utf8'));
         const rb = JSON.parse(readFileSync(out + '-wasm.json', 'utf8'));
         assert.ok(Array.isArray(ra.assignment) && ra.assignment.length === ra.regions);
-        assert.deepEqual(rb.assignment, ra.assignment, `${photo} threshold --seed ${seed}: assignments differ`);
+        assert.deepEqual(
+          rb.assignment,
+          ra.assignment,
+          `${photo} threshold --seed ${seed}: assignments differ`,
+        );
       }
       // The same command twice gives the same bytes.
       const again = path.join(dir, 'again');
       const r = await run('native', ['threshold', input, '--seed', '1', '-o', again + '.png']);
       assert.equal(r.status, 0, r.stderr);
-      assert.ok(readFileSync(again + '.png').equals(readFileSync(path.join(dir, 'seed1-native.png'))),
-        `${photo}: the same threshold command twice gave different bytes`);
+      assert.ok(
+        readFileSync(again + '.png').equals(readFileSync(path.join(dir, 'seed1-native.png'))),
+        `${photo}: the same threshold command twice gave different bytes`,
+      );
     });
   }
 }

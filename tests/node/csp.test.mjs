@@ -29,12 +29,22 @@ test('index.html has a CSP meta tag allowing only self (+ wasm-unsafe-eval)', ()
   const html = readFileSync(path.join(web, 'index.html'), 'utf8');
   const m = html.match(/<meta\s+http-equiv="Content-Security-Policy"\s+content="([^"]+)"/i);
   assert.ok(m, 'no Content-Security-Policy meta tag');
-  const directives = new Map(m[1].split(';').map((d) => d.trim()).filter(Boolean)
-    .map((d) => { const [k, ...v] = d.split(/\s+/); return [k, v]; }));
+  const directives = new Map(
+    m[1]
+      .split(';')
+      .map((d) => d.trim())
+      .filter(Boolean)
+      .map((d) => {
+        const [k, ...v] = d.split(/\s+/);
+        return [k, v];
+      }),
+  );
   assert.deepEqual(directives.get('default-src'), ["'self'"]);
   for (const [name, sources] of directives) {
     for (const s of sources) {
-      const allowed = s === "'self'" || s === "'none'" ||
+      const allowed =
+        s === "'self'" ||
+        s === "'none'" ||
         (s === "'wasm-unsafe-eval'" && name === 'script-src') ||
         ((s === 'blob:' || s === 'data:') && name === 'img-src');
       assert.ok(allowed, `${name} allows ${s}`);
@@ -64,7 +74,9 @@ test('no eval, new Function, string timers or inline handlers in hand-written sc
   assert.ok(scripts.some((p) => p.includes(`${path.sep}worker${path.sep}`)));
   for (const p of scripts) {
     // Drop comments so documentation may mention the words.
-    const src = readFileSync(p, 'utf8').replace(/\/\*[\s\S]*?\*\//g, '').replace(/(^|[^:])\/\/.*$/gm, '$1');
+    const src = readFileSync(p, 'utf8')
+      .replace(/\/\*[\s\S]*?\*\//g, '')
+      .replace(/(^|[^:])\/\/.*$/gm, '$1');
     assert.doesNotMatch(src, /\beval\s*\(/, `${p}: eval`);
     assert.doesNotMatch(src, /\bnew\s+Function\b|\bFunction\s*\(/, `${p}: new Function`);
     assert.doesNotMatch(src, /\bset(Timeout|Interval)\s*\(\s*['"`]/, `${p}: string timer`);

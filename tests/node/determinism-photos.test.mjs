@@ -5,5 +5,8 @@ import { needData } from './support.mjs';
 
 const LARGE = ['mate_FreshFlower.jpg', 'mate_LadyBird.jpg', 'mate_RainDrops.jpg'];
 const photos = corpusPhotos().filter((f) => !LARGE.includes(f));
-if (photos.length === 0) test('corpus determinism (small photos)', (t) => { needData(t); });
+if (photos.length === 0)
+  test('corpus determinism (small photos)', (t) => {
+    needData(t);
+  });
 defineCorpusTests(photos);

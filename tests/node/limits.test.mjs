@@ -16,11 +16,38 @@ const bad = (f) => path.join(fixtures, 'bad', f);
 for (const kind of ['native', 'wasm']) {
   test(`${kind} CLI: segmentations above --max-regions are refused with one line`, () => {
     const cases = [
-      [['segment', small, '--method', 'fh', '--fh-k', '0', '--fh-min-size', '0', '--fh-sigma', '0',
-        '--max-regions', '100'], /the fh segmentation has \d+ regions, above the limit of 100 \(--max-regions\)/],
-      [['threshold', bad('photo-280x250.png'), '--features', bad('features-70000.png'), '--method', 'slic',
-        '--max-regions', '50000', '-o', '/dev/null'],
-        /feature-split segmentation has 70000 regions, above the limit of 50000/],
+      [
+        [
+          'segment',
+          small,
+          '--method',
+          'fh',
+          '--fh-k',
+          '0',
+          '--fh-min-size',
+          '0',
+          '--fh-sigma',
+          '0',
+          '--max-regions',
+          '100',
+        ],
+        /the fh segmentation has \d+ regions, above the limit of 100 \(--max-regions\)/,
+      ],
+      [
+        [
+          'threshold',
+          bad('photo-280x250.png'),
+          '--features',
+          bad('features-70000.png'),
+          '--method',
+          'slic',
+          '--max-regions',
+          '50000',
+          '-o',
+          '/dev/null',
+        ],
+        /feature-split segmentation has 70000 regions, above the limit of 50000/,
+      ],
       [['segment', small, '--max-regions', '0'], /max-regions/],
       [['segment', small, '--max-regions', 'NaN'], /max-regions/],
     ];
@@ -32,8 +59,11 @@ for (const kind of ['native', 'wasm']) {
       assert.match(err, re);
     }
     // At the default limit the same fine segmentation of small.png works.
-    const r = runCli(kind, ['segment', small, '--method', 'fh', '--fh-k', '0', '--fh-min-size', '0',
-      '--fh-sigma', '0', '--json'], { timeout: 10000 });
+    const r = runCli(
+      kind,
+      ['segment', small, '--method', 'fh', '--fh-k', '0', '--fh-min-size', '0', '--fh-sigma', '0', '--json'],
+      { timeout: 10000 },
+    );
     assert.equal(r.status, 0, r.stderr.toString());
     assert.ok(JSON.parse(r.stdout.toString()).regions > 100);
   });
@@ -46,33 +76,53 @@ function greyPng(w, h) {
     for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
     return c >>> 0;
   });
-  const crc = (b) => { let c = 0xffffffff; for (const x of b) c = crcTable[(c ^ x) & 255] ^ (c >>> 8); return (c ^ 0xffffffff) >>> 0; };
+  const crc = (b) => {
+    let c = 0xffffffff;
+    for (const x of b) c = crcTable[(c ^ x) & 255] ^ (c >>> 8);
+    return (c ^ 0xffffffff) >>> 0;
+  };
   const chunk = (type, data) => {
-    const len = Buffer.alloc(4); len.writeUInt32BE(data.length);
+    const len = Buffer.alloc(4);
+    len.writeUInt32BE(data.length);
     const td = Buffer.concat([Buffer.from(type), data]);
-    const c = Buffer.alloc(4); c.writeUInt32BE(crc(td));
+    const c = Buffer.alloc(4);
+    c.writeUInt32BE(crc(td));
     return Buffer.concat([len, td, c]);
   };
   const ihdr = Buffer.alloc(13);
-  ihdr.writeUInt32BE(w, 0); ihdr.writeUInt32BE(h, 4); ihdr[8] = 8; ihdr[9] = 0;
-  const raw = Buffer.alloc((w + 1) * h);  // filter byte 0 + zeros per row
-  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr),
-    chunk('IDAT', deflateSync(raw, { level: 9 })), chunk('IEND', Buffer.alloc(0))]);
+  ihdr.writeUInt32BE(w, 0);
+  ihdr.writeUInt32BE(h, 4);
+  ihdr[8] = 8;
+  ihdr[9] = 0;
+  const raw = Buffer.alloc((w + 1) * h); // filter byte 0 + zeros per row
+  return Buffer.concat([
+    Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]),
+    chunk('IHDR', ihdr),
+    chunk('IDAT', deflateSync(raw, { level: 9 })),
+    chunk('IEND', Buffer.alloc(0)),
+  ]);
 }
 
 test('wasm: allocation failure is a JS Error and the module stays usable (64 MiB build)', async (t) => {
   const js = path.join(root, 'build/wasm/wholetone_smallmem.js');
-  if (!existsSync(js)) { t.skip('SKIPPED: build/wasm/wholetone_smallmem.js not built'); return; }
+  if (!existsSync(js)) {
+    t.skip('SKIPPED: build/wasm/wholetone_smallmem.js not built');
+    return;
+  }
   const create = createRequire(import.meta.url)(js);
   const M = await create({ wasmBinary: readFileSync(js.replace(/\.js$/, '.wasm')) });
   const ok = new Uint8Array(readFileSync(small));
   assert.equal(M.decodeImage(ok).width, 64);
   // 4000x4000 RGBA is 64 MiB: the decoder's own allocation fails.
-  assert.throws(() => M.decodeImage(new Uint8Array(greyPng(4000, 4000))), (e) =>
-    e instanceof Error && /out of memory/.test(e.message));
+  assert.throws(
+    () => M.decodeImage(new Uint8Array(greyPng(4000, 4000))),
+    (e) => e instanceof Error && /out of memory/.test(e.message),
+  );
   // 3000x3000 RGBA is 36 MiB: the decoder succeeds, our copy (operator new) fails.
-  assert.throws(() => M.decodeImage(new Uint8Array(greyPng(3000, 3000))), (e) =>
-    e instanceof Error && /out of memory/.test(e.message));
+  assert.throws(
+    () => M.decodeImage(new Uint8Array(greyPng(3000, 3000))),
+    (e) => e instanceof Error && /out of memory/.test(e.message),
+  );
   // Still usable: decode and a whole session run.
   assert.equal(M.decodeImage(ok).height, 43);
   const s = new M.Session();

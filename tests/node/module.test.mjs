@@ -47,19 +47,27 @@ test('bad bytes throw a JS Error with the engine message', () => {
   ];
   for (const [name, re] of cases) {
     const bytes = readFileSync(path.join(fixtures, 'bad', name));
-    assert.throws(() => M.decodeImage(bytes), (e) => e instanceof Error && re.test(e.message),
-      name);
+    assert.throws(
+      () => M.decodeImage(bytes),
+      (e) => e instanceof Error && re.test(e.message),
+      name,
+    );
   }
   assert.throws(() => M.decodeImage('not bytes'), /expected a Uint8Array/);
-  assert.throws(() => M.decodeImage(readFileSync(path.join(fixtures, 'small.png')), 100),
-    /above the limit of 100 pixels/);
+  assert.throws(
+    () => M.decodeImage(readFileSync(path.join(fixtures, 'small.png')), 100),
+    /above the limit of 100 pixels/,
+  );
   assert.throws(() => M.decodeImage(new Uint8Array(1), NaN), /max-pixels/);
 });
 
 test('luminance preview thresholds at L* = 50 and validates its input', () => {
   const px = new Uint8Array([0, 0, 0, 255, 255, 255, 255, 255, 118, 118, 118, 255, 120, 120, 120, 255]);
   const out = M.thresholdLuminance(px, 2, 2, 50);
-  assert.deepEqual([...out.pixels].filter((_, i) => i % 4 === 0), [0, 255, 0, 255]);
+  assert.deepEqual(
+    [...out.pixels].filter((_, i) => i % 4 === 0),
+    [0, 255, 0, 255],
+  );
   assert.throws(() => M.thresholdLuminance(px, 3, 2, 50), /expected 24/);
   assert.throws(() => M.thresholdLuminance(px, 2, 2, 150), /level/);
 });

@@ -16,11 +16,14 @@ export function encodeGreyPng(width, height, grey) {
   const ihdr = Buffer.alloc(13);
   ihdr.writeUInt32BE(width, 0);
   ihdr.writeUInt32BE(height, 4);
-  ihdr[8] = 8;  // bit depth
-  ihdr[9] = 0;  // greyscale
+  ihdr[8] = 8; // bit depth
+  ihdr[9] = 0; // greyscale
   const raw = Buffer.alloc((width + 1) * height);
-  for (let y = 0; y < height; ++y)
-    for (let x = 0; x < width; ++x) raw[y * (width + 1) + 1 + x] = grey(x, y);
-  return Buffer.concat([Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]), chunk('IHDR', ihdr),
-    chunk('IDAT', deflateSync(raw)), chunk('IEND', Buffer.alloc(0))]);
+  for (let y = 0; y < height; ++y) for (let x = 0; x < width; ++x) raw[y * (width + 1) + 1 + x] = grey(x, y);
+  return Buffer.concat([
+    Buffer.from([137, 80, 78, 71, 13, 10, 26, 10]),
+    chunk('IHDR', ihdr),
+    chunk('IDAT', deflateSync(raw)),
+    chunk('IEND', Buffer.alloc(0)),
+  ]);
 }

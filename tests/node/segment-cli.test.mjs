@@ -10,7 +10,11 @@ import path from 'node:path';
 import { runCli, dataDir, needData, fixtures } from './support.mjs';
 
 const methods = [
-  ['fh'], ['fh', '--fh-graph', '4-connected'], ['slic'], ['slico'], ['slic', '--slic-merge', 'similar'],
+  ['fh'],
+  ['fh', '--fh-graph', '4-connected'],
+  ['slic'],
+  ['slico'],
+  ['slic', '--slic-merge', 'similar'],
 ];
 
 const stable = (stdout) => {
@@ -33,12 +37,25 @@ test('segment: native and wasm give identical labels, overlays and JSON', (t) =>
       const outs = {};
       for (const kind of ['native', 'wasm']) {
         const out = path.join(dir, kind);
-        const args = ['segment', photo, '--method', ...m, '--json', '-o', `${out}-l.png`,
-          '--overlay', `${out}-o.png`, ...(gt ? ['--eval', gt, '--features', gt] : [])];
+        const args = [
+          'segment',
+          photo,
+          '--method',
+          ...m,
+          '--json',
+          '-o',
+          `${out}-l.png`,
+          '--overlay',
+          `${out}-o.png`,
+          ...(gt ? ['--eval', gt, '--features', gt] : []),
+        ];
         const r = runCli(kind, args, { timeout: 300000 });
         assert.equal(r.status, 0, `${kind} ${args.join(' ')}: ${r.stderr}`);
-        outs[kind] = { json: stable(r.stdout), labels: readFileSync(`${out}-l.png`),
-          overlay: readFileSync(`${out}-o.png`) };
+        outs[kind] = {
+          json: stable(r.stdout),
+          labels: readFileSync(`${out}-l.png`),
+          overlay: readFileSync(`${out}-o.png`),
+        };
       }
       const what = `${m.join(' ')} on ${path.basename(photo)}`;
       assert.deepEqual(outs.wasm.json, outs.native.json, what);
@@ -52,7 +69,7 @@ test('segment: native and wasm give identical labels, overlays and JSON', (t) =>
 test('segment: wrong-sized or unreadable feature and ground-truth maps exit 2 with one line', (t) => {
   if (!needData(t)) return;
   const photo = path.join(dataDir, 'bsds_3096.jpg');
-  const portrait = path.join(dataDir, 'bsds_189080_gt1.png');  // 321x481, photo is 481x321
+  const portrait = path.join(dataDir, 'bsds_189080_gt1.png'); // 321x481, photo is 481x321
   const cases = [
     [['--features', portrait], /feature map is 321x481 but the image is 481x321/],
     [['--eval', portrait], /ground truth is 321x481 but the image is 481x321/],

@@ -12,7 +12,9 @@ const { createHistory } = await load('history.js');
 const { checkPhotoRecord } = await load('photo-store.js');
 
 test('feature maps: run-length encoding round-trips and is compact', () => {
-  const w = 50, h = 20, m = new Int32Array(w * h).fill(-1);
+  const w = 50,
+    h = 20,
+    m = new Int32Array(w * h).fill(-1);
   for (let y = 5; y < 9; ++y) m.fill(3, y * w + 10, y * w + 40);
   m[0] = 2147483647;
   m[w * h - 1] = -2147483648;
@@ -41,14 +43,21 @@ test('history: undo and redo restore snapshots in order; a new change drops the 
   const restored = [];
   const h = createHistory({
     capture: () => Promise.resolve(value),
-    restore: async (v) => { restored.push(v); value = v; },
+    restore: async (v) => {
+      restored.push(v);
+      value = v;
+    },
     limit: 3,
   });
   assert.equal(await h.undo(), false, 'nothing to undo');
-  for (const next of [1, 2, 3, 4]) { h.record(); value = next; }
+  for (const next of [1, 2, 3, 4]) {
+    h.record();
+    value = next;
+  }
   assert.equal(h.depth(), 3, 'at most `limit` steps');
   // Two quick undos run one after the other.
-  const a = h.undo(), b = h.undo();
+  const a = h.undo(),
+    b = h.undo();
   assert.deepEqual([await a, await b], [true, true]);
   assert.equal(value, 2);
   assert.equal(await h.redo(), true);
@@ -70,7 +79,10 @@ test('history: a failed restore keeps both stacks as they were', async () => {
   let value = 1;
   const h = createHistory({
     capture: () => Promise.resolve(value),
-    restore: async (v) => { if (v === 0) throw new Error('engine gone'); value = v; },
+    restore: async (v) => {
+      if (v === 0) throw new Error('engine gone');
+      value = v;
+    },
   });
   value = 0;
   h.record();
@@ -83,12 +95,19 @@ test('history: a failed restore keeps both stacks as they were', async () => {
 
 test('stored photo records are validated', () => {
   const bytes = new Uint8Array([1, 2, 3]).buffer;
-  assert.deepEqual(checkPhotoRecord({ kind: 'bytes', name: 'a.png', bytes }), { kind: 'bytes', name: 'a.png', bytes });
+  assert.deepEqual(checkPhotoRecord({ kind: 'bytes', name: 'a.png', bytes }), {
+    kind: 'bytes',
+    name: 'a.png',
+    bytes,
+  });
   const pixels = new ArrayBuffer(2 * 3 * 4);
   assert.equal(checkPhotoRecord({ kind: 'pixels', name: 'b', width: 2, height: 3, pixels }).width, 2);
   assert.throws(() => checkPhotoRecord(undefined), /not a record/);
   assert.throws(() => checkPhotoRecord({ kind: 'bytes', name: 5, bytes }), /no name/);
   assert.throws(() => checkPhotoRecord({ kind: 'bytes', name: 'a', bytes: new ArrayBuffer(0) }), /no bytes/);
-  assert.throws(() => checkPhotoRecord({ kind: 'pixels', name: 'b', width: 3, height: 3, pixels }), /do not match its size/);
+  assert.throws(
+    () => checkPhotoRecord({ kind: 'pixels', name: 'b', width: 3, height: 3, pixels }),
+    /do not match its size/,
+  );
   assert.throws(() => checkPhotoRecord({ kind: 'nope', name: 'c' }), /unknown kind 'nope'/);
 });

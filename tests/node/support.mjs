@@ -32,7 +32,10 @@ export async function loadModule() {
 export function runCli(kind, args, opts = {}) {
   const cmd = kind === 'native' ? nativeCli : process.execPath;
   const argv = kind === 'native' ? args : [wasmCli, ...args];
-  const r = spawnSync(cmd, argv, { cwd: opts.cwd ?? root, timeout: opts.timeout ?? 120000,
-    maxBuffer: 256 << 20 });
+  const r = spawnSync(cmd, argv, {
+    cwd: opts.cwd ?? root,
+    timeout: opts.timeout ?? 120000,
+    maxBuffer: 256 << 20,
+  });
   return { status: r.status, signal: r.signal, stdout: r.stdout, stderr: r.stderr, error: r.error };
 }

@@ -49,7 +49,7 @@ test('pause stops the loop and a fix made mid-run holds', async () => {
   h.runSlices(2);
   h.req('pause', {});
   assert.equal(h.core.isRunning(), false);
-  h.runSlices();  // nothing scheduled runs work now
+  h.runSlices(); // nothing scheduled runs work now
   // Fix the brightest pixel's region black, then optimise to the end.
   h.req('fix', { x: 10, y: 10, value: 'black' });
   const fixed = h.last('fixed');
@@ -107,7 +107,10 @@ test('bad requests give error replies and keep the state', async () => {
   h.req('fix', { x: 1, y: 1, value: 'grey' });
   h.req('view', { view: 'upside-down' });
   h.req('export', { format: 'gif' });
-  const errors = h.out.slice(n).filter((m) => m.type === 'error').map((m) => m.message);
+  const errors = h.out
+    .slice(n)
+    .filter((m) => m.type === 'error')
+    .map((m) => m.message);
   assert.equal(errors.length, 7, errors.join('\n'));
   assert.match(errors[0], /truncated or corrupt jpeg/);
   assert.match(errors[1], /w-alike/);
@@ -126,7 +129,10 @@ test('protocol errors: wrong version, unknown type, segment before load', () => 
   core.handle({ v: 99, id: 1, type: 'load' });
   core.handle({ v: 1, id: 2, type: 'explode' });
   core.handle(Protocol.request('segment', 3, {}));
-  assert.deepEqual(out.map((m) => m.type), ['error', 'error', 'error']);
+  assert.deepEqual(
+    out.map((m) => m.type),
+    ['error', 'error', 'error'],
+  );
   assert.match(out[0].message, /protocol version/);
   assert.match(out[1].message, /unknown request type/);
   assert.match(out[2].message, /no photo loaded/);

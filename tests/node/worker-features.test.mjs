@@ -12,7 +12,8 @@ import { encodeGreyPng } from './png-encode.mjs';
 const M = await loadModule();
 const harness = () => workerHarness(M);
 const bytes = (name) => new Uint8Array(readFileSync(path.join(fixtures, name))).buffer;
-const W = 64, H = 43;
+const W = 64,
+  H = 43;
 
 function segmented() {
   const h = harness();
@@ -52,7 +53,10 @@ test('loadFeatures decodes a label PNG; a wrong size is refused and the state ke
   assert.equal(f.width, W);
   assert.equal(f.height, H);
   const ids = new Int32Array(f.values);
-  assert.deepEqual([...new Set(ids)].sort((a, b) => a - b), [10, 20, 30]);
+  assert.deepEqual(
+    [...new Set(ids)].sort((a, b) => a - b),
+    [10, 20, 30],
+  );
   const n = h.out.length;
   h.req('loadFeatures', { bytes: new Uint8Array(encodeGreyPng(10, 10, () => 1)).buffer });
   const err = h.out.slice(n).find((m) => m.type === 'error');
@@ -61,7 +65,7 @@ test('loadFeatures decodes a label PNG; a wrong size is refused and the state ke
   assert.match(h.last('error').message, /feature map has 5 values/);
   h.req('setFeatures', { values: 'nope', width: W, height: H });
   assert.match(h.last('error').message, /ArrayBuffer/);
-  h.req('segment', {});  // the good map from before is still in place
+  h.req('segment', {}); // the good map from before is still in place
   assert.ok(h.last('segmented').regions > before);
 });
 
@@ -83,17 +87,29 @@ test('snapshot then restore shows the earlier assignment exactly', () => {
   const after = h.last('snapshot').assignment.slice(0);
   // Undo: no fixes, the old assignment.
   h.req('restore', { values: {}, fixes: [], assignment });
-  assert.deepEqual({ ...h.last('restored'), id: 0 }, { v: 1, id: 0, type: 'restored', regions: snap.regions, exact: true });
+  assert.deepEqual(
+    { ...h.last('restored'), id: 0 },
+    { v: 1, id: 0, type: 'restored', regions: snap.regions, exact: true },
+  );
   assert.equal(h.core.isRunning(), false);
   assert.equal(h.last('progress').done, true);
   assert.deepEqual(new Uint8Array(h.last('frame').pixels), shown);
   // Redo: the fix and the later assignment.
-  h.req('restore', { values: {}, fixes: [{ x: wx % W, y: Math.floor(wx / W), value: 'black' }], assignment: after });
+  h.req('restore', {
+    values: {},
+    fixes: [{ x: wx % W, y: Math.floor(wx / W), value: 'black' }],
+    assignment: after,
+  });
   assert.equal(h.last('restored').exact, true);
   assert.deepEqual(new Uint8Array(h.last('frame').pixels), fixed);
   // With features and a re-segmentation, and no assignment: a fresh run.
-  h.req('restore', { values: {}, fixes: [], features: { values: bandMap(0, 10, 3).buffer, width: W, height: H },
-    resegment: true, assignment: null });
+  h.req('restore', {
+    values: {},
+    fixes: [],
+    features: { values: bandMap(0, 10, 3).buffer, width: W, height: H },
+    resegment: true,
+    assignment: null,
+  });
   assert.equal(h.last('restored').exact, false);
   assert.ok(h.last('restored').regions > snap.regions);
   h.runSlices();

@@ -14,8 +14,10 @@ const { createWorkerCore } = require(path.join(root, 'web/worker/worker-core.js'
 export function workerHarness(M) {
   const out = [];
   const tasks = [];
-  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol,
-    { schedule: (fn) => tasks.push(fn), frameMs: 0 });
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => tasks.push(fn),
+    frameMs: 0,
+  });
   let id = 1;
   const req = (type, fields) => core.handle(Protocol.request(type, id++, fields));
   const runSlices = (n = Infinity) => {

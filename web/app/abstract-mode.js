@@ -16,29 +16,37 @@ const STORE_KEY = 'wholetone-abstract';
 // Which registry parameters matter for which style; the rest of the group
 // (seeds and growth) applies to all styles.
 const STYLE_PARAMS = {
-  'rdp-epsilon': ['rdp'], 'fourier-coefficients': ['fourier'], 'background-sigma': ['rdp', 'fourier'],
-  'bw-level': ['bw'], 'palette-k': ['palette'],
+  'rdp-epsilon': ['rdp'],
+  'fourier-coefficients': ['fourier'],
+  'background-sigma': ['rdp', 'fourier'],
+  'bw-level': ['bw'],
+  'palette-k': ['palette'],
 };
 
 export function initAbstractMode(app) {
   const $ = (id) => document.getElementById(id);
-  const box = $('abstract-controls'), wrap = $('drop');
+  const box = $('abstract-controls'),
+    wrap = $('drop');
   const controls = new Map();
   const saved = loadSaved();
-  const values = saved.values;         // parameters changed by the user (validated by the engine)
+  const values = saved.values; // parameters changed by the user (validated by the engine)
   let active = false;
-  let result = null;                   // the last abstraction: {width, height, pixels, png, svg, report}
-  let resultPhoto = null;              // the photo it belongs to
-  let photo = null;                    // the current photo {key, width, height, pixels}; key: main's state.photo
-  let reference = null;                // {name, bytes} used by the palette style
-  let running = null;                  // {id, started, timer} while a run is in the worker
-  let again = false;                   // a change arrived during a run: run once more after it
-  let restoring = false;               // after Cancel, until the new worker has the photo again
+  let result = null; // the last abstraction: {width, height, pixels, png, svg, report}
+  let resultPhoto = null; // the photo it belongs to
+  let photo = null; // the current photo {key, width, height, pixels}; key: main's state.photo
+  let reference = null; // {name, bytes} used by the palette style
+  let running = null; // {id, started, timer} while a run is in the worker
+  let again = false; // a change arrived during a run: run once more after it
+  let restoring = false; // after Cancel, until the new worker has the photo again
   let debounce = null;
   let resumeOptimiser = false;
 
-  const setState = (s) => { document.body.dataset.abstractState = s; };
-  const status = (t) => { $('abstract-status').textContent = t; };
+  const setState = (s) => {
+    document.body.dataset.abstractState = s;
+  };
+  const status = (t) => {
+    $('abstract-status').textContent = t;
+  };
 
   // ---- controls from the registry -----------------------------------------
   function build(specs) {
@@ -75,7 +83,8 @@ export function initAbstractMode(app) {
     const spec = controls.get(name).spec;
     const def = spec.type === 'enum' ? spec.choices[spec.default] : spec.default;
     const previous = name in values ? values[name] : def;
-    if (value === def) delete values[name]; else values[name] = value;
+    if (value === def) delete values[name];
+    else values[name] = value;
     schedule({ name, previous });
   }
   function schedule(change) {
@@ -86,7 +95,10 @@ export function initAbstractMode(app) {
   // ---- runs -------------------------------------------------------------------
   async function run(change) {
     if (!active || !photo) return;
-    if (running || restoring) { again = true; return; }
+    if (running || restoring) {
+      again = true;
+      return;
+    }
     if (style() === 'palette' && !reference) {
       setState('needs-reference');
       status('The palette style needs a reference image: choose one below.');
@@ -105,30 +117,39 @@ export function initAbstractMode(app) {
     try {
       const fields = { style: style(), values: sentValues };
       const transfer = [];
-      if (style() === 'palette') { fields.reference = reference.bytes.slice(0); transfer.push(fields.reference); }
+      if (style() === 'palette') {
+        fields.reference = reference.bytes.slice(0);
+        transfer.push(fields.reference);
+      }
       const r = await app.call('abstract', fields, transfer);
-      if (running?.id !== id) return;  // cancelled meanwhile
+      if (running?.id !== id) return; // cancelled meanwhile
       result = r;
       resultPhoto = runPhoto.key;
       showResult();
       app.clearError();
       const rep = r.report;
-      status(`${rep.style}: ${rep.seeds} seeds, ${rep.regionsBeforeFlattening} regions → ` +
-        `${rep.regionsAfterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
-        `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
-        `${((performance.now() - started) / 1000).toFixed(2)} s.`);
+      status(
+        `${rep.style}: ${rep.seeds} seeds, ${rep.regionsBeforeFlattening} regions → ` +
+          `${rep.regionsAfterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
+          `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
+          `${((performance.now() - started) / 1000).toFixed(2)} s.`,
+      );
       showPalette(rep.palette);
       setState('done');
       document.body.dataset.abstractRuns = String(Number(document.body.dataset.abstractRuns || 0) + 1);
       saveState();
     } catch (err) {
       if (running?.id !== id) return;
-      if (err.cancelled) { cancelled(); return; }  // the page's other Cancel replaced the worker
+      if (err.cancelled) {
+        cancelled();
+        return;
+      } // the page's other Cancel replaced the worker
       // The engine refused (all or nothing): the control goes back, the result stays.
       if (change && change.name && controls.has(change.name)) {
         const spec = controls.get(change.name).spec;
         const def = spec.type === 'enum' ? spec.choices[spec.default] : spec.default;
-        if (change.previous === def) delete values[change.name]; else values[change.name] = change.previous;
+        if (change.previous === def) delete values[change.name];
+        else values[change.name] = change.previous;
         controls.get(change.name).set(change.previous);
         if (change.name === 'style') showStyleParams();
       }
@@ -171,7 +192,10 @@ export function initAbstractMode(app) {
     clearInterval(running.timer);
     running = null;
     $('abstract-cancel').hidden = true;
-    if (again) { again = false; schedule(null); }
+    if (again) {
+      again = false;
+      schedule(null);
+    }
   }
   function cancel() {
     if (!running) return;
@@ -195,8 +219,9 @@ export function initAbstractMode(app) {
 
   // ---- showing and exporting -------------------------------------------------
   function showResult() {
-    const r = hasResult() ? result : photo;  // the photo until there is a result
-    app.resultOverride = active && r ? { view: 'result', width: r.width, height: r.height, pixels: r.pixels } : null;
+    const r = hasResult() ? result : photo; // the photo until there is a result
+    app.resultOverride =
+      active && r ? { view: 'result', width: r.width, height: r.height, pixels: r.pixels } : null;
     if (app.resultOverride && app.state.view === 'result') app.drawFrame(app.resultOverride);
     updateExport();
   }
@@ -219,7 +244,9 @@ export function initAbstractMode(app) {
     }
   }
   function showReferenceName() {
-    $('abstract-reference-name').textContent = reference ? `Reference: ${reference.name}` : 'No reference image yet.';
+    $('abstract-reference-name').textContent = reference
+      ? `Reference: ${reference.name}`
+      : 'No reference image yet.';
   }
   const fileBase = () => `${app.baseName()}-abstract-${result?.report.style || style()}`;
   $('abstract-export-png').addEventListener('click', () => {
@@ -241,8 +268,10 @@ export function initAbstractMode(app) {
   });
 
   // ---- the mode switch ----------------------------------------------------------
-  const thresholdOnly = () => [...document.querySelectorAll('aside.controls > fieldset')]
-    .filter((f) => !f.contains($('file')) && f.id !== 'mode-switch' && f.id !== 'abstract-controls');
+  const thresholdOnly = () =>
+    [...document.querySelectorAll('aside.controls > fieldset')].filter(
+      (f) => !f.contains($('file')) && f.id !== 'mode-switch' && f.id !== 'abstract-controls',
+    );
   async function setMode(abstract) {
     if (abstract === active) return;
     active = abstract;
@@ -270,26 +299,48 @@ export function initAbstractMode(app) {
       if (running) cancel();
       app.resultOverride = null;
       setState('off');
-      try { app.drawFrame(await app.call('view', { view: app.state.view })); } catch { /* not segmented yet */ }
+      try {
+        app.drawFrame(await app.call('view', { view: app.state.view }));
+      } catch {
+        /* not segmented yet */
+      }
       if (resumeOptimiser) app.call('anneal', {}).catch(() => {});
     }
     saveState();
   }
   for (const r of document.querySelectorAll('input[name=mode]'))
-    r.addEventListener('change', () => { if (r.checked) setMode(r.value === 'abstract'); });
+    r.addEventListener('change', () => {
+      if (r.checked) setMode(r.value === 'abstract');
+    });
   // Clicks, pointer strokes and Enter/Space on the picture fix (or paint) thresholding
   // regions: not in this mode. (Zoom and pan listen on the wrapper itself and still work.)
-  wrap.addEventListener('click', (e) => { if (active) e.stopPropagation(); }, true);
-  wrap.addEventListener('pointerdown', (e) => { if (active && e.target.id !== 'split-divider') e.stopPropagation(); }, true);
-  wrap.addEventListener('keydown', (e) => {
-    if (active && (e.key === 'Enter' || e.key === ' ')) e.stopPropagation();
-  }, true);
+  wrap.addEventListener(
+    'click',
+    (e) => {
+      if (active) e.stopPropagation();
+    },
+    true,
+  );
+  wrap.addEventListener(
+    'pointerdown',
+    (e) => {
+      if (active && e.target.id !== 'split-divider') e.stopPropagation();
+    },
+    true,
+  );
+  wrap.addEventListener(
+    'keydown',
+    (e) => {
+      if (active && (e.key === 'Enter' || e.key === ' ')) e.stopPropagation();
+    },
+    true,
+  );
 
   // ---- photo and worker events ------------------------------------------------------
   document.addEventListener('wholetone:photo', (e) => {
     photo = Object.assign({ key: app.state.photo }, e.detail);
     if (!active) return;
-    app.call('pause', {}).catch(() => {});  // after the segment request main.js sent
+    app.call('pause', {}).catch(() => {}); // after the segment request main.js sent
     showResult();
     run(null);
   });
@@ -298,19 +349,28 @@ export function initAbstractMode(app) {
     // A cancelled photo change goes back to the previous photo.
     const p = e.detail?.photo;
     if (p) photo = Object.assign({ key: app.state.photo }, p);
-    if (again) { again = false; schedule(null); }
+    if (again) {
+      again = false;
+      schedule(null);
+    }
     if (!active) return;
     app.call('pause', {}).catch(() => {});
     showResult();
   });
 
   function saveState() {
-    try { localStorage.setItem(STORE_KEY, JSON.stringify({ values })); } catch { /* storage disabled */ }
-    if (app.onAbstractChange) app.onAbstractChange();   // the settings file and the link carry them too
+    try {
+      localStorage.setItem(STORE_KEY, JSON.stringify({ values }));
+    } catch {
+      /* storage disabled */
+    }
+    if (app.onAbstractChange) app.onAbstractChange(); // the settings file and the link carry them too
   }
   // For the settings file and the link: the changed values, and replacing
   // them (already validated by settings.js).
-  function getValues() { return Object.assign({}, values); }
+  function getValues() {
+    return Object.assign({}, values);
+  }
   function setValues(next) {
     for (const k of Object.keys(values)) delete values[k];
     Object.assign(values, next);
@@ -321,7 +381,14 @@ export function initAbstractMode(app) {
   }
   setState('off');
   showReferenceName();
-  return { build, get active() { return active; }, getValues, setValues };
+  return {
+    build,
+    get active() {
+      return active;
+    },
+    getValues,
+    setValues,
+  };
 }
 
 function loadSaved() {
@@ -331,6 +398,8 @@ function loadSaved() {
     if (s && s.values && typeof s.values === 'object' && !Array.isArray(s.values))
       for (const [k, v] of Object.entries(s.values))
         if ((typeof v === 'number' && Number.isFinite(v)) || typeof v === 'string') out.values[k] = v;
-  } catch { /* malformed: defaults */ }
+  } catch {
+    /* malformed: defaults */
+  }
   return out;
 }

@@ -1,7 +1,7 @@
 // controls.js - builds form controls from the engine's parameter registry
 // (paramSpecs()), so the page's sliders, ranges, defaults and labels are
 // exactly the CLI's flags.
-const WIDE = 2500;  // more slider positions than this: a number box only
+const WIDE = 2500; // more slider positions than this: a number box only
 
 export function createControl(spec, onChange) {
   const wrap = document.createElement('div');
@@ -22,7 +22,9 @@ export function createControl(spec, onChange) {
     sel.addEventListener('change', () => onChange(spec.name, sel.value, true));
     row.append(sel);
     get = () => sel.value;
-    set = (v) => { sel.value = typeof v === 'number' ? spec.choices[v] : v; };
+    set = (v) => {
+      sel.value = typeof v === 'number' ? spec.choices[v] : v;
+    };
   } else if (spec.type === 'bool') {
     const box = document.createElement('input');
     box.type = 'checkbox';
@@ -30,7 +32,9 @@ export function createControl(spec, onChange) {
     box.addEventListener('change', () => onChange(spec.name, box.checked ? 1 : 0, true));
     row.append(box);
     get = () => (box.checked ? 1 : 0);
-    set = (v) => { box.checked = Boolean(Number(v)); };
+    set = (v) => {
+      box.checked = Boolean(Number(v));
+    };
   } else {
     const num = document.createElement('input');
     num.type = 'number';
@@ -48,7 +52,10 @@ export function createControl(spec, onChange) {
       range.id = id;
       range.setAttribute('aria-describedby', `${id}-help`);
       num.setAttribute('aria-label', `${spec.label} (number)`);
-      range.addEventListener('input', () => { num.value = range.value; onChange(spec.name, Number(range.value), false); });
+      range.addEventListener('input', () => {
+        num.value = range.value;
+        onChange(spec.name, Number(range.value), false);
+      });
       range.addEventListener('change', () => onChange(spec.name, Number(range.value), true));
       row.append(range);
     } else {
@@ -61,7 +68,10 @@ export function createControl(spec, onChange) {
     });
     row.append(num);
     get = () => Number(num.value);
-    set = (v) => { num.value = v; if (range) range.value = v; };
+    set = (v) => {
+      num.value = v;
+      if (range) range.value = v;
+    };
   }
   wrap.append(row);
   const help = document.createElement('p');

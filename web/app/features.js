@@ -13,7 +13,16 @@
 // for localStorage: a painted map is a few hundred runs, a BSDS ground truth
 // a few thousand.
 
-export const SWATCHES = ['#e6194b', '#3cb44b', '#4363d8', '#f58231', '#911eb4', '#42d4f4', '#f032e6', '#bfef45'];
+export const SWATCHES = [
+  '#e6194b',
+  '#3cb44b',
+  '#4363d8',
+  '#f58231',
+  '#911eb4',
+  '#42d4f4',
+  '#f032e6',
+  '#bfef45',
+];
 const MAX_RUNS = 4_000_000;
 
 function rgbOf(hex) {
@@ -52,17 +61,27 @@ export function decodeRle(rle) {
 export function checkRle(obj) {
   if (!obj || typeof obj !== 'object') throw new Error('features: not an object');
   const { width, height, runs } = obj;
-  if (!Number.isInteger(width) || !Number.isInteger(height) || width <= 0 || height <= 0 || width * height > 1e8)
+  if (
+    !Number.isInteger(width) ||
+    !Number.isInteger(height) ||
+    width <= 0 ||
+    height <= 0 ||
+    width * height > 1e8
+  )
     throw new Error('features: width and height must be positive integers');
-  if (!Array.isArray(runs) || runs.length % 2 || runs.length > 2 * MAX_RUNS) throw new Error('features: runs must be a list of (value, length) pairs');
+  if (!Array.isArray(runs) || runs.length % 2 || runs.length > 2 * MAX_RUNS)
+    throw new Error('features: runs must be a list of (value, length) pairs');
   let total = 0;
   for (let k = 0; k < runs.length; k += 2) {
-    const v = runs[k], n = runs[k + 1];
-    if (!Number.isInteger(v) || v < -2147483648 || v > 2147483647) throw new Error('features: a feature id is not a 32-bit integer');
+    const v = runs[k],
+      n = runs[k + 1];
+    if (!Number.isInteger(v) || v < -2147483648 || v > 2147483647)
+      throw new Error('features: a feature id is not a 32-bit integer');
     if (!Number.isInteger(n) || n <= 0) throw new Error('features: a run length is not a positive integer');
     total += n;
   }
-  if (total !== width * height) throw new Error(`features: the runs cover ${total} pixels, not ${width}x${height}`);
+  if (total !== width * height)
+    throw new Error(`features: the runs cover ${total} pixels, not ${width}x${height}`);
   return Object.freeze({ width, height, runs: Object.freeze(runs.slice()) });
 }
 
@@ -71,11 +90,16 @@ export function checkRle(obj) {
 // onStrokeStart() runs before the first stamp (undo records the state);
 // onStrokeEnd() after the last.
 export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, onStrokeEnd }) {
-  let width = 0, height = 0;
-  let map = null;           // Int32Array | null (null: no features)
-  let rle = null;           // cached encoding of map, null when stale
-  let brush = 1, radius = 6, erase = false, active = false, visible = true;
-  let stroke = null;        // {last: {x, y}, box: [x0, y0, x1, y1]} while painting
+  let width = 0,
+    height = 0;
+  let map = null; // Int32Array | null (null: no features)
+  let rle = null; // cached encoding of map, null when stale
+  let brush = 1,
+    radius = 6,
+    erase = false,
+    active = false,
+    visible = true;
+  let stroke = null; // {last: {x, y}, box: [x0, y0, x1, y1]} while painting
   const ctx = overlay.getContext('2d');
 
   function ensureMap() {
@@ -89,16 +113,23 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
   // One disc into the map and onto the overlay.
   function stamp(cx, cy) {
     const m = ensureMap();
-    const r = radius, r2 = r * r, v = erase ? -1 : brush;
+    const r = radius,
+      r2 = r * r,
+      v = erase ? -1 : brush;
     if (stroke) {
       const b = stroke.box;
-      b[0] = Math.min(b[0], cx - r); b[1] = Math.min(b[1], cy - r);
-      b[2] = Math.max(b[2], cx + r); b[3] = Math.max(b[3], cy + r);
+      b[0] = Math.min(b[0], cx - r);
+      b[1] = Math.min(b[1], cy - r);
+      b[2] = Math.max(b[2], cx + r);
+      b[3] = Math.max(b[3], cy + r);
     }
-    const y0 = Math.max(0, cy - r), y1 = Math.min(height - 1, cy + r);
+    const y0 = Math.max(0, cy - r),
+      y1 = Math.min(height - 1, cy + r);
     for (let y = y0; y <= y1; ++y) {
-      const dy = y - cy, span = Math.floor(Math.sqrt(Math.max(0, r2 - dy * dy)));
-      const x0 = Math.max(0, cx - span), x1 = Math.min(width - 1, cx + span);
+      const dy = y - cy,
+        span = Math.floor(Math.sqrt(Math.max(0, r2 - dy * dy)));
+      const x0 = Math.max(0, cx - span),
+        x1 = Math.min(width - 1, cx + span);
       if (x0 <= x1) m.fill(v, y * width + x0, y * width + x1 + 1);
     }
     if (!visible) return;
@@ -128,19 +159,27 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
       overlay.height = height;
       box = null;
     }
-    const x0 = box ? Math.max(0, box[0] - 1) : 0, y0 = box ? Math.max(0, box[1] - 1) : 0;
-    const x1 = box ? Math.min(width - 1, box[2] + 1) : width - 1, y1 = box ? Math.min(height - 1, box[3] + 1) : height - 1;
+    const x0 = box ? Math.max(0, box[0] - 1) : 0,
+      y0 = box ? Math.max(0, box[1] - 1) : 0;
+    const x1 = box ? Math.min(width - 1, box[2] + 1) : width - 1,
+      y1 = box ? Math.min(height - 1, box[3] + 1) : height - 1;
     if (x1 < x0 || y1 < y0) return;
-    const bw = x1 - x0 + 1, bh = y1 - y0 + 1;
+    const bw = x1 - x0 + 1,
+      bh = y1 - y0 + 1;
     ctx.clearRect(x0, y0, bw, bh);
     if (!map || !visible || !width) return;
     const img = ctx.createImageData(bw, bh);
     const d = img.data;
     for (let y = y0; y <= y1; ++y)
       for (let x = x0; x <= x1; ++x) {
-        const i = y * width + x, v = map[i], o = (y - y0) * bw + (x - x0);
-        const edge = (x + 1 < width && map[i + 1] !== v) || (y + 1 < height && map[i + width] !== v) ||
-          (x > 0 && map[i - 1] !== v) || (y > 0 && map[i - width] !== v);
+        const i = y * width + x,
+          v = map[i],
+          o = (y - y0) * bw + (x - x0);
+        const edge =
+          (x + 1 < width && map[i + 1] !== v) ||
+          (y + 1 < height && map[i + width] !== v) ||
+          (x > 0 && map[i - 1] !== v) ||
+          (y > 0 && map[i - width] !== v);
         if (v < 0 && !edge) continue;
         const c = v < 0 ? [255, 255, 0] : colourOf(v);
         d[4 * o] = c[0];
@@ -188,16 +227,25 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
       stroke = null;
       redraw();
     },
-    clear() { map = null; rle = null; redraw(); },
+    clear() {
+      map = null;
+      rle = null;
+      redraw();
+    },
     // Int32Array of width*height ids (copied).
     setMap(values, w, h) {
-      if (w !== width || h !== height) throw new Error(`feature map is ${w}x${h} but the photo is ${width}x${height}`);
+      if (w !== width || h !== height)
+        throw new Error(`feature map is ${w}x${h} but the photo is ${width}x${height}`);
       map = Int32Array.from(values);
       rle = null;
       redraw();
     },
-    map() { return map; },
-    hasFeatures() { return map !== null; },
+    map() {
+      return map;
+    },
+    hasFeatures() {
+      return map !== null;
+    },
     // The frozen RLE of the current map (or null), the same object until the map changes.
     snapshot() {
       if (!map) return null;
@@ -205,16 +253,38 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
       return rle;
     },
     restore(snap) {
-      if (!snap) { map = null; rle = null; } else { map = decodeRle(snap); rle = snap; }
+      if (!snap) {
+        map = null;
+        rle = null;
+      } else {
+        map = decodeRle(snap);
+        rle = snap;
+      }
       redraw();
     },
-    setBrush(id) { brush = id; erase = false; },
-    setEraser(on) { erase = on; },
-    setRadius(r) { radius = Math.max(0, Math.round(r)); },
-    setActive(on) { active = on; },
-    isActive() { return active; },
-    isPainting() { return stroke !== null; },
-    setVisible(on) { visible = on; redraw(); },
+    setBrush(id) {
+      brush = id;
+      erase = false;
+    },
+    setEraser(on) {
+      erase = on;
+    },
+    setRadius(r) {
+      radius = Math.max(0, Math.round(r));
+    },
+    setActive(on) {
+      active = on;
+    },
+    isActive() {
+      return active;
+    },
+    isPainting() {
+      return stroke !== null;
+    },
+    setVisible(on) {
+      visible = on;
+      redraw();
+    },
     // Distinct feature ids in the map (not counting -1), for the status line.
     count() {
       if (!map) return 0;

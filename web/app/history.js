@@ -10,7 +10,8 @@
 // restores the last snapshot; redo() the reverse. Steps run one at a time,
 // in order. At most `limit` (50) snapshots are kept.
 export function createHistory({ capture, restore, limit = 50, onChange = () => {} }) {
-  const past = [], future = [];
+  const past = [],
+    future = [];
   let chain = Promise.resolve();
   let busy = 0;
 
@@ -24,19 +25,24 @@ export function createHistory({ capture, restore, limit = 50, onChange = () => {
   }
   function step(from, to) {
     ++busy;
-    const run = chain.then(async () => {
-      if (!from.length) return false;
-      const target = await from.pop();
-      to.push(capture());
-      try {
-        await restore(target);
-      } catch (err) {
-        to.pop();
-        from.push(Promise.resolve(target));
-        throw err;
-      }
-      return true;
-    }).finally(() => { --busy; onChange(); });
+    const run = chain
+      .then(async () => {
+        if (!from.length) return false;
+        const target = await from.pop();
+        to.push(capture());
+        try {
+          await restore(target);
+        } catch (err) {
+          to.pop();
+          from.push(Promise.resolve(target));
+          throw err;
+        }
+        return true;
+      })
+      .finally(() => {
+        --busy;
+        onChange();
+      });
     chain = run.catch(() => {});
     return run;
   }
@@ -45,7 +51,11 @@ export function createHistory({ capture, restore, limit = 50, onChange = () => {
     capture,
     undo: () => step(past, future),
     redo: () => step(future, past),
-    clear() { past.length = 0; future.length = 0; onChange(); },
+    clear() {
+      past.length = 0;
+      future.length = 0;
+      onChange();
+    },
     canUndo: () => past.length > 0,
     canRedo: () => future.length > 0,
     isBusy: () => busy > 0,

@@ -13,33 +13,43 @@ import { savePhoto, loadPhoto } from './photo-store.js';
 
 const P = WholetoneProtocol;
 const $ = (id) => document.getElementById(id);
-const view = $('view'), marks = $('marks');
+const view = $('view'),
+  marks = $('marks');
 
 // Which registry groups show for which segmenter.
-const METHOD_GROUPS = { meanshift: ['meanshift'], fh: ['fh'], slic: ['slic'], slico: ['slic'],
-  quickshift: ['quickshift'], regiongrowth: ['regiongrowth'] };
+const METHOD_GROUPS = {
+  meanshift: ['meanshift'],
+  fh: ['fh'],
+  slic: ['slic'],
+  slico: ['slic'],
+  quickshift: ['quickshift'],
+  regiongrowth: ['regiongrowth'],
+};
 const LIVE_GROUPS = ['energy', 'anneal', 'post', 'trace'];
 
 const state = {
-  photo: null,        // {kind: 'bytes', bytes, name} | {kind: 'pixels', pixels, width, height, name}
-  values: {},         // parameters the user changed: {name: value}
-  fixes: [],          // [{x, y, value}]
+  photo: null, // {kind: 'bytes', bytes, name} | {kind: 'pixels', pixels, width, height, name}
+  values: {}, // parameters the user changed: {name: value}
+  fixes: [], // [{x, y, value}]
   view: 'result',
-  width: 0, height: 0,
+  width: 0,
+  height: 0,
   paused: false,
   specs: null,
 };
-const controls = new Map();   // name -> control
+const controls = new Map(); // name -> control
 const chart = createEnergyChart(document.getElementById('chart'), document.getElementById('chart-legend'));
 const STORAGE_KEY = 'wholetone-settings';
-let pendingFixes = null;      // fixes from saved settings, applied once their photo is segmented
+let pendingFixes = null; // fixes from saved settings, applied once their photo is segmented
 
 function persist() {
   try {
     const abstractValues = abstractMode ? abstractMode.getValues() : null;
     localStorage.setItem(STORAGE_KEY, serialiseSettings(state, abstractValues));
     history.replaceState(null, '', hashFromValues(state.values, abstractValues));
-  } catch { /* storage may be full or disabled: settings still work in this page */ }
+  } catch {
+    /* storage may be full or disabled: settings still work in this page */
+  }
 }
 function setControls(values) {
   for (const [name, v] of Object.entries(values)) controls.get(name)?.set(v);
@@ -60,16 +70,23 @@ async function applySettings(parsed, source, report = showError) {
   if (parsed.abstract) abstractMode.setValues(parsed.abstract.values);
   return true;
 }
-let worker = null, nextId = 1, pending = new Map(), restoring = false;
+let worker = null,
+  nextId = 1,
+  pending = new Map(),
+  restoring = false;
 
 function showError(message) {
-  if (message === CANCELLED) return;   // the user's own Cancel is not an error
+  if (message === CANCELLED) return; // the user's own Cancel is not an error
   const el = $('error');
   el.textContent = message;
   el.hidden = false;
 }
-function clearError() { $('error').hidden = true; }
-const status = (t) => { $('status').textContent = t; };
+function clearError() {
+  $('error').hidden = true;
+}
+const status = (t) => {
+  $('status').textContent = t;
+};
 
 // ---- worker -----------------------------------------------------------------
 function spawnWorker() {
@@ -107,24 +124,35 @@ function call(type, fields, transfer) {
 // segmentation was cancelled, the segmentation settings it last finished
 // with. The page's own thread never waits on the engine, so it stays usable.
 const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export']);
-let longCalls = new Set(), cancelTimer = null;   // promises of long calls in flight
+let longCalls = new Set(),
+  cancelTimer = null; // promises of long calls in flight
 const CANCELLED = 'cancelled by the user';
 class CancelledError extends Error {
-  constructor() { super(CANCELLED); this.cancelled = true; }
+  constructor() {
+    super(CANCELLED);
+    this.cancelled = true;
+  }
 }
 const isCancelled = (err) => err && err.cancelled === true;
 function watchLongCall(promise) {
-  if (longCalls.size === 0) cancelTimer = setTimeout(() => { $('cancel').hidden = false; }, 250);
+  if (longCalls.size === 0)
+    cancelTimer = setTimeout(() => {
+      $('cancel').hidden = false;
+    }, 250);
   longCalls.add(promise);
   const done = () => {
-    if (longCalls.delete(promise) && longCalls.size === 0) { clearTimeout(cancelTimer); $('cancel').hidden = true; }
+    if (longCalls.delete(promise) && longCalls.size === 0) {
+      clearTimeout(cancelTimer);
+      $('cancel').hidden = true;
+    }
   };
   promise.then(done, done);
 }
 // A newly opened photo replaces the previous one (and its fixes) only once
 // its segmentation has finished; until then Cancel goes back to it.
 function keepPrevious() {
-  if (!state.previous) state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
+  if (!state.previous)
+    state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
 }
 function cancelWork() {
   const segmenting = [...pending.values()].some((p) => p.type === 'segment');
@@ -166,7 +194,10 @@ function onMessage(msg) {
   if (msg.type === 'frame' && msg.id === 0) return drawFrame(msg);
   if (msg.type === 'error' && (msg.fatal || msg.id === 0)) {
     const p = pending.get(msg.id);
-    if (p) { pending.delete(msg.id); p.reject(new Error(msg.message)); }
+    if (p) {
+      pending.delete(msg.id);
+      p.reject(new Error(msg.message));
+    }
     return respawn(`the engine crashed (${msg.message})`);
   }
   const p = pending.get(msg.id);
@@ -186,7 +217,10 @@ function buildControls(specs) {
     parent.insertBefore(c.element, before || null);
     return c;
   };
-  add(seg, specs.params.find((s) => s.name === 'method'));
+  add(
+    seg,
+    specs.params.find((s) => s.name === 'method'),
+  );
   for (const groups of new Set(Object.values(METHOD_GROUPS).flat()))
     byGroup(groups).forEach((s) => add(seg, s));
   const energy = $('energy-controls');
@@ -195,8 +229,13 @@ function buildControls(specs) {
   const basic = ['subgraph', 'seed'];
   const details = document.createElement('details');
   details.innerHTML = '<summary>Advanced</summary>';
-  byGroup('anneal').forEach((s) => add(basic.includes(s.name) ? anneal : details, s,
-    basic.includes(s.name) ? anneal.querySelector('.buttons') : null));
+  byGroup('anneal').forEach((s) =>
+    add(
+      basic.includes(s.name) ? anneal : details,
+      s,
+      basic.includes(s.name) ? anneal.querySelector('.buttons') : null,
+    ),
+  );
   anneal.append(details);
   byGroup('post').forEach((s) => add($('post-controls'), s));
   byGroup('trace').forEach((s) => add($('trace-controls'), s));
@@ -212,9 +251,10 @@ function showMethodGroups() {
   }
 }
 
-let liveTimer = null, liveBatch = {};
+let liveTimer = null,
+  liveBatch = {};
 let segTimer = null;
-let gestureOpen = false;     // a slider drag is one undo step
+let gestureOpen = false; // a slider drag is one undo step
 function onParamChange(name, value, committed) {
   const spec = controls.get(name).spec;
   if (!gestureOpen) timeline.record();
@@ -286,15 +326,21 @@ async function openBytes(bytes, name, restored) {
 }
 function offerDownscale(bytes, name) {
   const maxPixels = state.values['max-pixels'] ?? controls.get('max-pixels')?.spec.default ?? 40e6;
-  $('downscale-text').textContent = `${name} is larger than the engine's limit of ${(maxPixels / 1e6).toFixed(0)} megapixels.`;
+  $('downscale-text').textContent =
+    `${name} is larger than the engine's limit of ${(maxPixels / 1e6).toFixed(0)} megapixels.`;
   $('downscale-offer').hidden = false;
   $('downscale').onclick = async () => {
     $('downscale-offer').hidden = true;
     try {
       const bitmap = await createImageBitmap(new Blob([bytes]));
       const s = Math.sqrt(maxPixels / (bitmap.width * bitmap.height)) * 0.999;
-      const w = Math.max(1, Math.floor(bitmap.width * s)), h = Math.max(1, Math.floor(bitmap.height * s));
-      const small = await createImageBitmap(bitmap, { resizeWidth: w, resizeHeight: h, resizeQuality: 'high' });
+      const w = Math.max(1, Math.floor(bitmap.width * s)),
+        h = Math.max(1, Math.floor(bitmap.height * s));
+      const small = await createImageBitmap(bitmap, {
+        resizeWidth: w,
+        resizeHeight: h,
+        resizeQuality: 'high',
+      });
       const c = new OffscreenCanvas(w, h);
       const ctx = c.getContext('2d');
       ctx.drawImage(small, 0, 0);
@@ -320,7 +366,7 @@ async function afterLoad(loaded, name) {
   if (state.view === 'original') drawFrame(Object.assign({ view: 'original' }, loaded));
   status(`${name}: ${loaded.width}×${loaded.height}. Segmenting…`);
   segment();
-  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded }));  // viewport, abstraction
+  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded })); // viewport, abstraction
 }
 async function segment() {
   const t0 = performance.now();
@@ -329,15 +375,20 @@ async function segment() {
     chart.reset();
     const r = await call('segment', {});
     status(`${r.regions} regions (${r.ms.toFixed(0)} ms). Optimising…`);
-    if (pendingFixes && pendingFixes.photo && pendingFixes.photo.name === state.photo?.name &&
-        pendingFixes.photo.width === state.width && pendingFixes.photo.height === state.height) {
+    if (
+      pendingFixes &&
+      pendingFixes.photo &&
+      pendingFixes.photo.name === state.photo?.name &&
+      pendingFixes.photo.width === state.width &&
+      pendingFixes.photo.height === state.height
+    ) {
       const fixes = pendingFixes.fixes;
       pendingFixes = null;
       for (const f of fixes) await fixAt(f.x, f.y, f.value);
     }
     pendingFixes = null;
     state.segmentedWith = Object.assign({}, state.values);
-    state.previous = null;   // the new photo is adopted
+    state.previous = null; // the new photo is adopted
     adoptPhoto();
     document.body.dataset.regions = r.regions;
     document.body.dataset.segmentMs = (performance.now() - t0).toFixed(1);
@@ -350,13 +401,15 @@ async function segment() {
 }
 function drawFrame(msg) {
   if (msg.view !== state.view) return;
-  if (msg.view === 'result' && app.resultOverride) msg = app.resultOverride;  // abstraction mode
+  if (msg.view === 'result' && app.resultOverride) msg = app.resultOverride; // abstraction mode
   if (view.width !== msg.width || view.height !== msg.height) {
     view.width = marks.width = msg.width;
     view.height = marks.height = msg.height;
     drawMarks();
   }
-  view.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(msg.pixels), msg.width, msg.height), 0, 0);
+  view
+    .getContext('2d')
+    .putImageData(new ImageData(new Uint8ClampedArray(msg.pixels), msg.width, msg.height), 0, 0);
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
   document.body.dataset.lastFrame = String(performance.now());
 }
@@ -364,10 +417,18 @@ function onProgress(p) {
   chart.add(p);
   document.body.dataset.chartPoints = String(chart.length);
   const e = p.best;
-  const phase = p.done ? 'converged' : p.running ? (p.phase === 'polish' ? 'polishing' : 'annealing') : 'paused';
-  status(`T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
-    `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
-    ` · ${p.steps} steps · ${phase}`);
+  const phase = p.done
+    ? 'converged'
+    : p.running
+      ? p.phase === 'polish'
+        ? 'polishing'
+        : 'annealing'
+      : 'paused';
+  status(
+    `T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
+      `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
+      ` · ${p.steps} steps · ${phase}`,
+  );
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
   document.body.dataset.progress = String(Number(document.body.dataset.progress || 0) + 1);
   if (restoring && p.done) restoring = false;
@@ -376,8 +437,10 @@ function onProgress(p) {
 // ---- fixes ------------------------------------------------------------------------
 function imagePoint(ev) {
   const r = view.getBoundingClientRect();
-  return { x: Math.floor(((ev.clientX - r.left) / r.width) * view.width),
-    y: Math.floor(((ev.clientY - r.top) / r.height) * view.height) };
+  return {
+    x: Math.floor(((ev.clientX - r.left) / r.width) * view.width),
+    y: Math.floor(((ev.clientY - r.top) / r.height) * view.height),
+  };
 }
 async function fixAt(x, y, value) {
   try {
@@ -407,7 +470,9 @@ function drawMarks() {
 }
 function updateFixCount() {
   const n = state.fixes.length;
-  $('fix-count').textContent = n ? `${n} fixed region${n > 1 ? 's' : ''} (marked with red rings).` : 'No fixed regions.';
+  $('fix-count').textContent = n
+    ? `${n} fixed region${n > 1 ? 's' : ''} (marked with red rings).`
+    : 'No fixed regions.';
 }
 
 // ---- wiring -------------------------------------------------------------------------
@@ -419,18 +484,27 @@ async function onReady(msg) {
     status(`Engine ${msg.version} ready.`);
     // Restore: parameters from a link's #settings= first, else from what this
     // browser kept; fixes (which belong to a photo) from what this browser kept.
-    let stored = null, linked = null;
+    let stored = null,
+      linked = null;
     try {
       const text = localStorage.getItem(STORAGE_KEY);
       if (text) stored = parseSettings(text, msg.params);
-    } catch (err) { startupNotes.push(`The saved settings were ignored: ${err.message}.`); }
+    } catch (err) {
+      startupNotes.push(`The saved settings were ignored: ${err.message}.`);
+    }
     try {
       const text = textFromHash(location.hash);
       if (text) linked = parseSettings(text, msg.params);
-    } catch (err) { startupNotes.push(`${err.message}; using the saved settings or the defaults.`); }
+    } catch (err) {
+      startupNotes.push(`${err.message}; using the saved settings or the defaults.`);
+    }
     const chosen = linked || stored;
-    if (chosen && await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings',
-      (m) => startupNotes.push(m)))
+    if (
+      chosen &&
+      (await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings', (m) =>
+        startupNotes.push(m),
+      ))
+    )
       if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
     pendingFeatures = readStoredFeatures();
     if (!(await openStoredPhoto())) await openUrl($('sample').value);
@@ -439,9 +513,14 @@ async function onReady(msg) {
   }
   // A respawned worker: restore photo, parameters, segmentation and fixes.
   try {
-    let restored = null;  // the photo as the new worker decoded it
+    let restored = null; // the photo as the new worker decoded it
     if (state.photo?.kind === 'bytes') restored = await call('load', { bytes: state.photo.bytes.slice(0) });
-    else if (state.photo) restored = await call('setImage', { pixels: state.photo.pixels.slice(0), width: state.photo.width, height: state.photo.height });
+    else if (state.photo)
+      restored = await call('setImage', {
+        pixels: state.photo.pixels.slice(0),
+        width: state.photo.width,
+        height: state.photo.height,
+      });
     await call('setParams', { values: state.values });
     if (state.photo) {
       if (painter.hasFeatures()) await pushFeatures();
@@ -483,7 +562,10 @@ async function openFile(file) {
 $('sample').addEventListener('change', (e) => openUrl(e.target.value));
 $('file').addEventListener('change', (e) => openFile(e.target.files[0]));
 const drop = $('drop');
-drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('dragging'); });
+drop.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  drop.classList.add('dragging');
+});
 drop.addEventListener('dragleave', () => drop.classList.remove('dragging'));
 drop.addEventListener('drop', (e) => {
   e.preventDefault();
@@ -516,12 +598,18 @@ $('clear-fixes').addEventListener('click', async () => {
     drawMarks();
     updateFixCount();
     persist();
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err.message);
+  }
 });
 $('pause').addEventListener('click', async () => {
   state.paused = !state.paused;
   $('pause').textContent = state.paused ? 'Resume' : 'Pause';
-  try { await call(state.paused ? 'pause' : 'anneal', {}); } catch (err) { showError(err.message); }
+  try {
+    await call(state.paused ? 'pause' : 'anneal', {});
+  } catch (err) {
+    showError(err.message);
+  }
 });
 $('restart').addEventListener('click', async () => {
   timeline.record();
@@ -531,7 +619,11 @@ $('restart').addEventListener('click', async () => {
   state.values.seed = seed;
   state.paused = false;
   $('pause').textContent = 'Pause';
-  try { await call('restart', { seed }); } catch (err) { showError(err.message); }
+  try {
+    await call('restart', { seed });
+  } catch (err) {
+    showError(err.message);
+  }
 });
 $('preset').addEventListener('change', async (e) => {
   const name = e.target.value;
@@ -549,28 +641,41 @@ $('preset').addEventListener('change', async (e) => {
     }
     clearError();
     persist();
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err.message);
+  }
 });
 for (const r of document.querySelectorAll('input[name=view]')) {
   r.addEventListener('change', async () => {
     state.view = r.value;
-    try { drawFrame(await call('view', { view: r.value })); } catch (err) { showError(err.message); }
+    try {
+      drawFrame(await call('view', { view: r.value }));
+    } catch (err) {
+      showError(err.message);
+    }
   });
 }
 $('export-png').addEventListener('click', async () => {
   try {
     const r = await call('export', { format: 'png' });
     download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-wholetone.png`);
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err.message);
+  }
 });
 $('export-svg').addEventListener('click', async () => {
   try {
     const r = await call('export', { format: 'svg' });
     download(new Blob([r.text], { type: r.mime }), `${baseName()}-wholetone.svg`);
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err.message);
+  }
 });
 $('export-settings').addEventListener('click', () => {
-  download(new Blob([settingsFileText()], { type: 'application/json' }), `${baseName()}-wholetone-settings.json`);
+  download(
+    new Blob([settingsFileText()], { type: 'application/json' }),
+    `${baseName()}-wholetone-settings.json`,
+  );
 });
 $('import-settings').addEventListener('change', async (e) => {
   const f = e.target.files[0];
@@ -601,11 +706,17 @@ $('import-settings').addEventListener('change', async (e) => {
 $('reset').addEventListener('click', async () => {
   const values = {};
   for (const [name, c] of controls)
-    if (['energy', 'post', 'anneal', 'trace'].includes(c.spec.group)) values[name] = c.spec.type === 'enum' ? c.spec.choices[c.spec.default] : c.spec.default;
+    if (['energy', 'post', 'anneal', 'trace'].includes(c.spec.group))
+      values[name] = c.spec.type === 'enum' ? c.spec.choices[c.spec.default] : c.spec.default;
   timeline.record();
-  if (await applySettings({ values }, 'the defaults')) { clearError(); persist(); }
+  if (await applySettings({ values }, 'the defaults')) {
+    clearError();
+    persist();
+  }
 });
-function baseName() { return (state.photo?.name || 'image').replace(/\.[^.]+$/, ''); }
+function baseName() {
+  return (state.photo?.name || 'image').replace(/\.[^.]+$/, '');
+}
 function download(blob, name) {
   const a = document.createElement('a');
   a.href = URL.createObjectURL(blob);
@@ -619,7 +730,17 @@ function download(blob, name) {
 // ---- views (zoom, pan, split, background) and region abstraction ------------------
 // What the two modules may use; resultOverride (set by the abstraction mode)
 // replaces the thresholding result in the result view.
-const app = { call, state, showError, clearError, drawFrame, download, baseName, cancelWork, resultOverride: null };
+const app = {
+  call,
+  state,
+  showError,
+  clearError,
+  drawFrame,
+  download,
+  baseName,
+  cancelWork,
+  resultOverride: null,
+};
 const viewport = initViewport();
 const abstractMode = initAbstractMode(app);
 app.onAbstractChange = () => persist();
@@ -627,22 +748,34 @@ app.onAbstractChange = () => persist();
 // Painting lives in features.js (on the overlay, in the page); the label map
 // goes to the worker when a stroke ends, then the photo is re-segmented.
 const FEATURES_KEY = 'wholetone-features';
-let pendingFeatures = null;   // {rle, photo} from localStorage, for the photo it belongs to
-const startupNotes = [];      // messages about stored values that were ignored
+let pendingFeatures = null; // {rle, photo} from localStorage, for the photo it belongs to
+const startupNotes = []; // messages about stored values that were ignored
 let featureTimer = null;
 const painter = createFeaturePainter({
-  overlay: $('feature-overlay'), target: view, toImage: imagePoint,
-  onStrokeStart: () => { clearTimeout(featureTimer); timeline.record(); },
-  onStrokeEnd: () => { clearTimeout(featureTimer); featureTimer = setTimeout(featuresChanged, 250); },
+  overlay: $('feature-overlay'),
+  target: view,
+  toImage: imagePoint,
+  onStrokeStart: () => {
+    clearTimeout(featureTimer);
+    timeline.record();
+  },
+  onStrokeEnd: () => {
+    clearTimeout(featureTimer);
+    featureTimer = setTimeout(featuresChanged, 250);
+  },
 });
 // The viewport lays every picture canvas out by its size: tell it when the overlay's changes.
-new MutationObserver(() => viewport.layout())
-  .observe($('feature-overlay'), { attributes: true, attributeFilter: ['width', 'height'] });
+new MutationObserver(() => viewport.layout()).observe($('feature-overlay'), {
+  attributes: true,
+  attributeFilter: ['width', 'height'],
+});
 async function pushFeatures() {
   const m = painter.map();
   if (m) {
     const copy = m.slice();
-    await call('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [copy.buffer]);
+    await call('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [
+      copy.buffer,
+    ]);
   } else {
     await call('clearFeatures', {});
   }
@@ -662,27 +795,52 @@ async function featuresChanged() {
 function updateFeatureCount() {
   const n = painter.count();
   $('feature-count').textContent = painter.hasFeatures()
-    ? `${n} feature${n === 1 ? '' : 's'}; regions are split along their boundaries.` : 'No features.';
+    ? `${n} feature${n === 1 ? '' : 's'}; regions are split along their boundaries.`
+    : 'No features.';
   document.body.dataset.features = String(n);
 }
-function persistFeatures(photo = { name: state.photo?.name ?? '', width: state.width, height: state.height }) {
+function persistFeatures(
+  photo = { name: state.photo?.name ?? '', width: state.width, height: state.height },
+) {
   try {
     const snap = painter.snapshot();
     if (!snap) localStorage.removeItem(FEATURES_KEY);
-    else localStorage.setItem(FEATURES_KEY, JSON.stringify({ format: 'wholetone-features', version: 1, photo,
-      width: snap.width, height: snap.height, runs: snap.runs }));
-  } catch { /* storage full or disabled: the features still work in this page */ }
+    else
+      localStorage.setItem(
+        FEATURES_KEY,
+        JSON.stringify({
+          format: 'wholetone-features',
+          version: 1,
+          photo,
+          width: snap.width,
+          height: snap.height,
+          runs: snap.runs,
+        }),
+      );
+  } catch {
+    /* storage full or disabled: the features still work in this page */
+  }
 }
 function readStoredFeatures() {
   try {
     const text = localStorage.getItem(FEATURES_KEY);
     if (!text) return null;
     let obj;
-    try { obj = JSON.parse(text); } catch (e) { throw new Error(`malformed JSON (${e.message})`); }
+    try {
+      obj = JSON.parse(text);
+    } catch (e) {
+      throw new Error(`malformed JSON (${e.message})`);
+    }
     if (!obj || obj.format !== 'wholetone-features' || obj.version !== 1)
       throw new Error('expected format "wholetone-features" version 1');
-    const photo = obj.photo && typeof obj.photo === 'object'
-      ? { name: String(obj.photo.name ?? ''), width: Number(obj.photo.width) | 0, height: Number(obj.photo.height) | 0 } : null;
+    const photo =
+      obj.photo && typeof obj.photo === 'object'
+        ? {
+            name: String(obj.photo.name ?? ''),
+            width: Number(obj.photo.width) | 0,
+            height: Number(obj.photo.height) | 0,
+          }
+        : null;
     return { rle: checkRle(obj), photo };
   } catch (err) {
     startupNotes.push(`The saved features were ignored: ${err.message}.`);
@@ -697,8 +855,15 @@ async function featuresForNewPhoto() {
   timeline.clear();
   const p = pendingFeatures;
   pendingFeatures = null;
-  if (p && p.photo && p.photo.name === state.photo?.name && p.photo.width === state.width &&
-      p.photo.height === state.height && p.rle.width === state.width && p.rle.height === state.height) {
+  if (
+    p &&
+    p.photo &&
+    p.photo.name === state.photo?.name &&
+    p.photo.width === state.width &&
+    p.photo.height === state.height &&
+    p.rle.width === state.width &&
+    p.rle.height === state.height
+  ) {
     painter.restore(p.rle);
     try {
       await pushFeatures();
@@ -752,7 +917,7 @@ async function openStoredPhoto() {
     rec = await loadPhoto();
   } catch (err) {
     startupNotes.push(`The stored photo was ignored (${err.message}); showing the sample.`);
-    return seq !== openSeq;   // the user opened a photo meanwhile: no sample
+    return seq !== openSeq; // the user opened a photo meanwhile: no sample
   }
   if (seq !== openSeq) return true;
   if (!rec) return false;
@@ -760,11 +925,17 @@ async function openStoredPhoto() {
     if (await openBytes(rec.bytes, rec.name, true)) return true;
   } else {
     try {
-      const loaded = await call('setImage', { pixels: rec.pixels.slice(0), width: rec.width, height: rec.height });
+      const loaded = await call('setImage', {
+        pixels: rec.pixels.slice(0),
+        width: rec.width,
+        height: rec.height,
+      });
       state.photo = storedPhoto = rec;
       await afterLoad(loaded, rec.name);
       return true;
-    } catch { /* fall through to the sample */ }
+    } catch {
+      /* fall through to the sample */
+    }
   }
   startupNotes.push(`The stored photo ${rec.name} could not be opened; showing the sample.`);
   return false;
@@ -786,7 +957,8 @@ SWATCHES.forEach((colour, i) => {
     painter.setBrush(i + 1);
     painter.setEraser(false);
     $('eraser').checked = false;
-    for (const o of document.querySelectorAll('.feature-swatch')) o.setAttribute('aria-pressed', o === b ? 'true' : 'false');
+    for (const o of document.querySelectorAll('.feature-swatch'))
+      o.setAttribute('aria-pressed', o === b ? 'true' : 'false');
   });
   $('feature-swatches').append(b);
 });
@@ -826,10 +998,16 @@ $('feature-file').addEventListener('change', async (e) => {
 
 // Undo/redo (history.js): snapshots of {values, fixes, features, assignment}.
 function captureState() {
-  const snap = { photo: state.photo, values: { ...state.values }, fixes: state.fixes.map((f) => ({ ...f })),
-    features: painter.snapshot() };
-  return call('snapshot', {}).then((r) => ({ ...snap, assignment: r.assignment }),
-    () => ({ ...snap, assignment: null }));
+  const snap = {
+    photo: state.photo,
+    values: { ...state.values },
+    fixes: state.fixes.map((f) => ({ ...f })),
+    features: painter.snapshot(),
+  };
+  return call('snapshot', {}).then(
+    (r) => ({ ...snap, assignment: r.assignment }),
+    () => ({ ...snap, assignment: null }),
+  );
 }
 const enumText = (spec, v) => (spec.type === 'enum' && typeof v === 'number' ? spec.choices[v] : v);
 async function restoreState(s) {
@@ -849,11 +1027,16 @@ async function restoreState(s) {
   }
   const featuresDiffer = s.features !== painter.snapshot();
   // The worker keeps the assignment buffer of a snapshot: send a copy.
-  const fields = { values: diff, fixes: s.fixes, resegment: resegment || featuresDiffer,
-    assignment: s.assignment ? s.assignment.slice(0) : null };
+  const fields = {
+    values: diff,
+    fixes: s.fixes,
+    resegment: resegment || featuresDiffer,
+    assignment: s.assignment ? s.assignment.slice(0) : null,
+  };
   if (featuresDiffer) {
     fields.features = s.features
-      ? { values: decodeRle(s.features).buffer, width: s.features.width, height: s.features.height } : null;
+      ? { values: decodeRle(s.features).buffer, width: s.features.width, height: s.features.height }
+      : null;
   }
   if (fields.resegment) chart.reset();
   const r = await call('restore', fields);
@@ -870,15 +1053,23 @@ async function restoreState(s) {
   persistFeatures();
   document.body.dataset.restores = String(Number(document.body.dataset.restores || 0) + 1);
 }
-const timeline = createHistory({ capture: captureState, restore: restoreState, limit: 50, onChange: () => {
-  $('undo').disabled = !timeline.canUndo();
-  $('redo').disabled = !timeline.canRedo();
-  document.body.dataset.undoDepth = String(timeline.depth());
-} });
+const timeline = createHistory({
+  capture: captureState,
+  restore: restoreState,
+  limit: 50,
+  onChange: () => {
+    $('undo').disabled = !timeline.canUndo();
+    $('redo').disabled = !timeline.canRedo();
+    document.body.dataset.undoDepth = String(timeline.depth());
+  },
+});
 function runHistory(kind) {
-  timeline[kind]().then((done) => {
-    if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
-  }, (err) => showError(`${kind} failed: ${err.message}`));
+  timeline[kind]().then(
+    (done) => {
+      if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
+    },
+    (err) => showError(`${kind} failed: ${err.message}`),
+  );
 }
 $('undo').addEventListener('click', () => runHistory('undo'));
 $('redo').addEventListener('click', () => runHistory('redo'));
@@ -887,7 +1078,12 @@ document.addEventListener('keydown', (ev) => {
   const k = ev.key.toLowerCase();
   if (k !== 'z' && k !== 'y') return;
   const t = ev.target;
-  if (t && (t.tagName === 'TEXTAREA' || (t.tagName === 'INPUT' && ['text', 'search', 'url', 'email'].includes(t.type)))) return;
+  if (
+    t &&
+    (t.tagName === 'TEXTAREA' ||
+      (t.tagName === 'INPUT' && ['text', 'search', 'url', 'email'].includes(t.type)))
+  )
+    return;
   ev.preventDefault();
   runHistory(k === 'y' || ev.shiftKey ? 'redo' : 'undo');
 });

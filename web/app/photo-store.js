@@ -4,7 +4,9 @@
 // downscaled photo). Saving is best effort (private windows, quotas);
 // loading validates the record and throws with a message when it is
 // malformed, so the page can fall back to the sample.
-const DB = 'wholetone', STORE = 'photo', KEY = 'last';
+const DB = 'wholetone',
+  STORE = 'photo',
+  KEY = 'last';
 const MAX_BYTES = 512 << 20;
 
 function open() {
@@ -17,12 +19,21 @@ function open() {
   });
 }
 function run(mode, fn) {
-  return open().then((db) => new Promise((resolve, reject) => {
-    const tx = db.transaction(STORE, mode);
-    const req = fn(tx.objectStore(STORE));
-    tx.oncomplete = () => { db.close(); resolve(req.result); };
-    tx.onerror = tx.onabort = () => { db.close(); reject(tx.error || new Error('IndexedDB transaction failed')); };
-  }));
+  return open().then(
+    (db) =>
+      new Promise((resolve, reject) => {
+        const tx = db.transaction(STORE, mode);
+        const req = fn(tx.objectStore(STORE));
+        tx.oncomplete = () => {
+          db.close();
+          resolve(req.result);
+        };
+        tx.onerror = tx.onabort = () => {
+          db.close();
+          reject(tx.error || new Error('IndexedDB transaction failed'));
+        };
+      }),
+  );
 }
 
 // Checks a stored record; returns a clean copy or throws.
@@ -36,9 +47,15 @@ export function checkPhotoRecord(r) {
   }
   if (r.kind === 'pixels') {
     const { width, height, pixels } = r;
-    if (!Number.isInteger(width) || !Number.isInteger(height) || width <= 0 || height <= 0 ||
-        !(pixels instanceof ArrayBuffer) || pixels.byteLength !== width * height * 4)
-      throw new Error('the stored photo\'s pixels do not match its size');
+    if (
+      !Number.isInteger(width) ||
+      !Number.isInteger(height) ||
+      width <= 0 ||
+      height <= 0 ||
+      !(pixels instanceof ArrayBuffer) ||
+      pixels.byteLength !== width * height * 4
+    )
+      throw new Error("the stored photo's pixels do not match its size");
     return { kind: 'pixels', name: r.name, width, height, pixels };
   }
   throw new Error(`the stored photo has an unknown kind '${String(r.kind).slice(0, 40)}'`);
@@ -47,9 +64,16 @@ export function checkPhotoRecord(r) {
 // Resolves true when stored, false when the browser refused (never rejects).
 export async function savePhoto(photo) {
   try {
-    const rec = photo.kind === 'bytes'
-      ? { kind: 'bytes', name: photo.name, bytes: photo.bytes.slice(0) }
-      : { kind: 'pixels', name: photo.name, width: photo.width, height: photo.height, pixels: photo.pixels.slice(0) };
+    const rec =
+      photo.kind === 'bytes'
+        ? { kind: 'bytes', name: photo.name, bytes: photo.bytes.slice(0) }
+        : {
+            kind: 'pixels',
+            name: photo.name,
+            width: photo.width,
+            height: photo.height,
+            pixels: photo.pixels.slice(0),
+          };
     await run('readwrite', (s) => s.put(rec, KEY));
     return true;
   } catch {
@@ -64,5 +88,9 @@ export async function loadPhoto() {
   return checkPhotoRecord(r);
 }
 export async function forgetPhoto() {
-  try { await run('readwrite', (s) => s.delete(KEY)); } catch { /* nothing to forget */ }
+  try {
+    await run('readwrite', (s) => s.delete(KEY));
+  } catch {
+    /* nothing to forget */
+  }
 }

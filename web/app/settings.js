@@ -8,14 +8,16 @@ const MAX_TEXT = 1 << 20;
 
 // Returns {values, fixes, photo, abstract} or throws an Error with a clear message.
 export function parseSettings(text, specs) {
-  if (typeof text !== 'string' || text.length > MAX_TEXT) throw new Error('settings: not a JSON text of at most 1 MiB');
+  if (typeof text !== 'string' || text.length > MAX_TEXT)
+    throw new Error('settings: not a JSON text of at most 1 MiB');
   let obj;
   try {
     obj = JSON.parse(text);
   } catch (e) {
     throw new Error(`settings: malformed JSON (${e.message})`);
   }
-  if (!obj || typeof obj !== 'object' || Array.isArray(obj)) throw new Error('settings: expected a JSON object');
+  if (!obj || typeof obj !== 'object' || Array.isArray(obj))
+    throw new Error('settings: expected a JSON object');
   if (obj.format !== 'wholetone-settings' || obj.version !== SETTINGS_VERSION)
     throw new Error(`settings: expected format "wholetone-settings" version ${SETTINGS_VERSION}`);
   const values = {};
@@ -29,9 +31,17 @@ export function parseSettings(text, specs) {
   }
   const fixes = [];
   if (obj.fixes !== undefined) {
-    if (!Array.isArray(obj.fixes) || obj.fixes.length > 100000) throw new Error('settings: fixes must be a list');
+    if (!Array.isArray(obj.fixes) || obj.fixes.length > 100000)
+      throw new Error('settings: fixes must be a list');
     for (const f of obj.fixes) {
-      if (!f || !Number.isInteger(f.x) || !Number.isInteger(f.y) || f.x < 0 || f.y < 0 || !['black', 'white'].includes(f.value))
+      if (
+        !f ||
+        !Number.isInteger(f.x) ||
+        !Number.isInteger(f.y) ||
+        f.x < 0 ||
+        f.y < 0 ||
+        !['black', 'white'].includes(f.value)
+      )
         throw new Error('settings: each fix needs integer x, y >= 0 and value "black" or "white"');
       fixes.push({ x: f.x, y: f.y, value: f.value });
     }
@@ -42,21 +52,36 @@ export function parseSettings(text, specs) {
   let abstract = null;
   if (obj.abstract !== undefined) {
     const a = obj.abstract;
-    if (!a || typeof a !== 'object' || Array.isArray(a) || !a.values || typeof a.values !== 'object' || Array.isArray(a.values))
+    if (
+      !a ||
+      typeof a !== 'object' ||
+      Array.isArray(a) ||
+      !a.values ||
+      typeof a.values !== 'object' ||
+      Array.isArray(a.values)
+    )
       throw new Error('settings: "abstract" must be an object with "values"');
     abstract = { values: {} };
     for (const [k, v] of Object.entries(a.values)) {
       const spec = known.get(k);
-      if (!spec || spec.group !== 'regiongrowth') throw new Error(`settings: unknown abstraction parameter '${k}'`);
-      const ok = spec.type === 'enum' ? typeof v === 'string' && spec.choices.includes(v)
-        : typeof v === 'number' && Number.isFinite(v) && v >= spec.min && v <= spec.max;
+      if (!spec || spec.group !== 'regiongrowth')
+        throw new Error(`settings: unknown abstraction parameter '${k}'`);
+      const ok =
+        spec.type === 'enum'
+          ? typeof v === 'string' && spec.choices.includes(v)
+          : typeof v === 'number' && Number.isFinite(v) && v >= spec.min && v <= spec.max;
       if (!ok) throw new Error(`settings: abstraction parameter '${k}' is out of range or of the wrong type`);
       abstract.values[k] = v;
     }
   }
-  const photo = obj.photo && typeof obj.photo === 'object'
-    ? { name: String(obj.photo.name ?? ''), width: Number(obj.photo.width) | 0, height: Number(obj.photo.height) | 0 }
-    : null;
+  const photo =
+    obj.photo && typeof obj.photo === 'object'
+      ? {
+          name: String(obj.photo.name ?? ''),
+          width: Number(obj.photo.width) | 0,
+          height: Number(obj.photo.height) | 0,
+        }
+      : null;
   return { values, fixes, photo, abstract };
 }
 
@@ -65,7 +90,9 @@ const abstractPart = (values) => (values && Object.keys(values).length ? { abstr
 // abstractValues: the region-abstraction mode's changed values (optional).
 export function serialiseSettings(state, abstractValues) {
   return JSON.stringify({
-    format: 'wholetone-settings', version: SETTINGS_VERSION, values: state.values,
+    format: 'wholetone-settings',
+    version: SETTINGS_VERSION,
+    values: state.values,
     fixes: state.fixes,
     photo: state.photo ? { name: state.photo.name, width: state.width, height: state.height } : null,
     ...abstractPart(abstractValues),
@@ -74,8 +101,12 @@ export function serialiseSettings(state, abstractValues) {
 
 // URL hash: "#settings=" + base64url(JSON) (values only: links share a look).
 export function hashFromValues(values, abstractValues) {
-  const json = JSON.stringify({ format: 'wholetone-settings', version: SETTINGS_VERSION, values,
-    ...abstractPart(abstractValues) });
+  const json = JSON.stringify({
+    format: 'wholetone-settings',
+    version: SETTINGS_VERSION,
+    values,
+    ...abstractPart(abstractValues),
+  });
   const b64 = btoa(String.fromCharCode(...new TextEncoder().encode(json)));
   return '#settings=' + b64.replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
 }
@@ -87,6 +118,6 @@ export function textFromHash(hash) {
     const bin = atob(b64 + '==='.slice((b64.length + 3) % 4));
     return new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0)));
   } catch {
-    throw new Error('settings: the link\'s #settings= part is not valid base64');
+    throw new Error("settings: the link's #settings= part is not valid base64");
   }
 }

@@ -16,7 +16,8 @@ const STEP = 1.5;
 
 export function initViewport() {
   const $ = (id) => document.getElementById(id);
-  const wrap = $('drop'), view = $('view');
+  const wrap = $('drop'),
+    view = $('view');
   const original = document.createElement('canvas');
   original.id = 'split-original';
   original.setAttribute('aria-hidden', 'true');
@@ -32,21 +33,29 @@ export function initViewport() {
   wrap.append(divider);
 
   const ui = loadUi();
-  let scale = 1, tx = 0, ty = 0, fit = true;
-  let panTool = false, spaceHeld = false, pointerInside = false;
-  let drag = null;          // {id, x, y, tx, ty, moved} while panning
+  let scale = 1,
+    tx = 0,
+    ty = 0,
+    fit = true;
+  let panTool = false,
+    spaceHeld = false,
+    pointerInside = false;
+  let drag = null; // {id, x, y, tx, ty, moved} while panning
   let suppressClick = false;
 
   // ---- layout ---------------------------------------------------------------
-  const imgW = () => view.width, imgH = () => view.height;
+  const imgW = () => view.width,
+    imgH = () => view.height;
   function fitScale() {
     const w = wrap.clientWidth || 1;
     const maxH = Math.max(240, window.innerHeight * 0.8);
     return Math.min(w / imgW(), maxH / imgH());
   }
   function clampPan() {
-    const w = wrap.clientWidth, h = wrap.clientHeight;
-    const sw = imgW() * scale, sh = imgH() * scale;
+    const w = wrap.clientWidth,
+      h = wrap.clientHeight;
+    const sw = imgW() * scale,
+      sh = imgH() * scale;
     tx = sw <= w ? (w - sw) / 2 : Math.min(0, Math.max(w - sw, tx));
     ty = sh <= h ? (h - sh) / 2 : Math.min(0, Math.max(h - sh, ty));
     tx = Math.round(tx);
@@ -71,16 +80,22 @@ export function initViewport() {
     wrap.classList.toggle('pan-ready', panTool || spaceHeld);
     layoutSplit();
   }
-  function zoomTo(s, cx, cy) {  // cx, cy: the wrap point that stays put
-    const x = cx ?? wrap.clientWidth / 2, y = cy ?? wrap.clientHeight / 2;
-    const u = (x - tx) / scale, v = (y - ty) / scale;
+  function zoomTo(s, cx, cy) {
+    // cx, cy: the wrap point that stays put
+    const x = cx ?? wrap.clientWidth / 2,
+      y = cy ?? wrap.clientHeight / 2;
+    const u = (x - tx) / scale,
+      v = (y - ty) / scale;
     fit = false;
     scale = Math.min(MAX_SCALE, Math.max(Math.min(fitScale(), 1), s));
     tx = x - u * scale;
     ty = y - v * scale;
     layout();
   }
-  function showFit() { fit = true; layout(); }
+  function showFit() {
+    fit = true;
+    layout();
+  }
 
   // ---- split --------------------------------------------------------------
   function layoutSplit() {
@@ -90,8 +105,8 @@ export function initViewport() {
     $('split-toggle').setAttribute('aria-pressed', String(on));
     if (!on) return;
     const w = wrap.clientWidth;
-    const sx = ui.splitPos * w;                      // the divider on screen (wrap px)
-    const cx = Math.max(0, Math.min(imgW(), (sx - tx) / scale));  // in image pixels
+    const sx = ui.splitPos * w; // the divider on screen (wrap px)
+    const cx = Math.max(0, Math.min(imgW(), (sx - tx) / scale)); // in image pixels
     original.style.clipPath = `inset(0 ${imgW() - cx}px 0 0)`;
     divider.style.left = `${sx}px`;
     divider.setAttribute('aria-valuenow', String(Math.round(ui.splitPos * 100)));
@@ -102,7 +117,10 @@ export function initViewport() {
     if (on) {
       // The split compares the original with the result: show the result.
       const r = document.querySelector('input[name=view][value=result]');
-      if (r && !r.checked) { r.checked = true; r.dispatchEvent(new Event('change')); }
+      if (r && !r.checked) {
+        r.checked = true;
+        r.dispatchEvent(new Event('change'));
+      }
     }
     saveUi(ui);
     layout();
@@ -115,13 +133,19 @@ export function initViewport() {
   const showOriginal = ({ width, height, pixels }) => {
     original.width = width;
     original.height = height;
-    original.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(pixels.slice(0)), width, height), 0, 0);
+    original
+      .getContext('2d')
+      .putImageData(new ImageData(new Uint8ClampedArray(pixels.slice(0)), width, height), 0, 0);
     layout();
   };
   document.addEventListener('wholetone:photo', (e) => showOriginal(e.detail));
-  document.addEventListener('wholetone:restored', (e) => { if (e.detail?.photo) showOriginal(e.detail.photo); });
+  document.addEventListener('wholetone:restored', (e) => {
+    if (e.detail?.photo) showOriginal(e.detail.photo);
+  });
   for (const r of document.querySelectorAll('input[name=view]'))
-    r.addEventListener('change', () => { if (r.value !== 'result' && ui.split) setSplit(false); });
+    r.addEventListener('change', () => {
+      if (r.value !== 'result' && ui.split) setSplit(false);
+    });
   divider.addEventListener('pointerdown', (e) => {
     e.preventDefault();
     e.stopPropagation();
@@ -143,8 +167,16 @@ export function initViewport() {
   divider.addEventListener('click', (e) => e.stopPropagation());
   divider.addEventListener('keydown', (e) => {
     const step = e.shiftKey ? 0.1 : 0.01;
-    const to = { ArrowLeft: ui.splitPos - step, ArrowDown: ui.splitPos - step, ArrowRight: ui.splitPos + step,
-      ArrowUp: ui.splitPos + step, Home: 0, End: 1, PageDown: ui.splitPos - 0.1, PageUp: ui.splitPos + 0.1 }[e.key];
+    const to = {
+      ArrowLeft: ui.splitPos - step,
+      ArrowDown: ui.splitPos - step,
+      ArrowRight: ui.splitPos + step,
+      ArrowUp: ui.splitPos + step,
+      Home: 0,
+      End: 1,
+      PageDown: ui.splitPos - 0.1,
+      PageUp: ui.splitPos + 0.1,
+    }[e.key];
     if (to === undefined) return;
     e.preventDefault();
     e.stopPropagation();
@@ -162,50 +194,68 @@ export function initViewport() {
     layout();
   });
   $('split-toggle').addEventListener('click', () => setSplit(!ui.split));
-  wrap.addEventListener('wheel', (e) => {
-    if (!imgW()) return;
-    e.preventDefault();
-    const r = wrap.getBoundingClientRect();
-    const factor = Math.pow(2, -Math.max(-3, Math.min(3, e.deltaY / 100)) / 2);
-    zoomTo(scale * factor, e.clientX - r.left, e.clientY - r.top);
-  }, { passive: false });
+  wrap.addEventListener(
+    'wheel',
+    (e) => {
+      if (!imgW()) return;
+      e.preventDefault();
+      const r = wrap.getBoundingClientRect();
+      const factor = Math.pow(2, -Math.max(-3, Math.min(3, e.deltaY / 100)) / 2);
+      zoomTo(scale * factor, e.clientX - r.left, e.clientY - r.top);
+    },
+    { passive: false },
+  );
   // Two fingers: pinch to zoom around their midpoint (and move it to pan).
   const touches = new Map();
-  let pinch = null;         // {dist, mid, scale, tx, ty} at the start of the pinch
+  let pinch = null; // {dist, mid, scale, tx, ty} at the start of the pinch
   const touchInfo = () => {
     const [a, b] = [...touches.values()];
     const r = wrap.getBoundingClientRect();
-    return { dist: Math.hypot(a.x - b.x, a.y - b.y) || 1, mid: { x: (a.x + b.x) / 2 - r.left, y: (a.y + b.y) / 2 - r.top } };
+    return {
+      dist: Math.hypot(a.x - b.x, a.y - b.y) || 1,
+      mid: { x: (a.x + b.x) / 2 - r.left, y: (a.y + b.y) / 2 - r.top },
+    };
   };
-  wrap.addEventListener('pointerdown', (e) => {
-    if (e.pointerType !== 'touch') return;
-    touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
-    if (touches.size === 2) {
+  wrap.addEventListener(
+    'pointerdown',
+    (e) => {
+      if (e.pointerType !== 'touch') return;
+      touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (touches.size === 2) {
+        e.stopPropagation();
+        drag = null;
+        pinch = Object.assign(touchInfo(), { scale, tx, ty });
+      }
+    },
+    true,
+  );
+  wrap.addEventListener(
+    'pointermove',
+    (e) => {
+      if (!touches.has(e.pointerId)) return;
+      touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (!pinch || touches.size !== 2) return;
       e.stopPropagation();
-      drag = null;
-      pinch = Object.assign(touchInfo(), { scale, tx, ty });
-    }
-  }, true);
-  wrap.addEventListener('pointermove', (e) => {
-    if (!touches.has(e.pointerId)) return;
-    touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
-    if (!pinch || touches.size !== 2) return;
-    e.stopPropagation();
-    const now = touchInfo();
-    const s = Math.min(MAX_SCALE, Math.max(Math.min(fitScale(), 1), pinch.scale * now.dist / pinch.dist));
-    const u = (pinch.mid.x - pinch.tx) / pinch.scale, v = (pinch.mid.y - pinch.ty) / pinch.scale;
-    fit = false;
-    scale = s;
-    tx = now.mid.x - u * s;
-    ty = now.mid.y - v * s;
-    layout();
-  }, true);
+      const now = touchInfo();
+      const s = Math.min(MAX_SCALE, Math.max(Math.min(fitScale(), 1), (pinch.scale * now.dist) / pinch.dist));
+      const u = (pinch.mid.x - pinch.tx) / pinch.scale,
+        v = (pinch.mid.y - pinch.ty) / pinch.scale;
+      fit = false;
+      scale = s;
+      tx = now.mid.x - u * s;
+      ty = now.mid.y - v * s;
+      layout();
+    },
+    true,
+  );
   const touchEnd = (e) => {
     if (!touches.delete(e.pointerId)) return;
     if (pinch) {
       e.stopPropagation();
-      suppressClick = true;  // lifting the fingers is not a tap
-      setTimeout(() => { suppressClick = false; }, 350);
+      suppressClick = true; // lifting the fingers is not a tap
+      setTimeout(() => {
+        suppressClick = false;
+      }, 350);
       if (touches.size === 0) pinch = null;
     }
   };
@@ -213,49 +263,87 @@ export function initViewport() {
   wrap.addEventListener('pointercancel', touchEnd, true);
   const panning = (e) => panTool || spaceHeld || e.button === 1;
   // Capture phase: a pan gesture never reaches the picture's own handlers.
-  wrap.addEventListener('pointerdown', (e) => {
-    if (e.target === divider || pinch || !panning(e)) return;
-    e.preventDefault();
-    e.stopPropagation();
-    wrap.setPointerCapture(e.pointerId);
-    drag = { id: e.pointerId, x: e.clientX, y: e.clientY, tx, ty };
-    wrap.classList.add('panning');
-  }, true);
-  wrap.addEventListener('pointermove', (e) => {
-    if (!drag || pinch || e.pointerId !== drag.id) return;
-    e.stopPropagation();
-    fit = false;
-    tx = drag.tx + e.clientX - drag.x;
-    ty = drag.ty + e.clientY - drag.y;
-    layout();
-  }, true);
+  wrap.addEventListener(
+    'pointerdown',
+    (e) => {
+      if (e.target === divider || pinch || !panning(e)) return;
+      e.preventDefault();
+      e.stopPropagation();
+      wrap.setPointerCapture(e.pointerId);
+      drag = { id: e.pointerId, x: e.clientX, y: e.clientY, tx, ty };
+      wrap.classList.add('panning');
+    },
+    true,
+  );
+  wrap.addEventListener(
+    'pointermove',
+    (e) => {
+      if (!drag || pinch || e.pointerId !== drag.id) return;
+      e.stopPropagation();
+      fit = false;
+      tx = drag.tx + e.clientX - drag.x;
+      ty = drag.ty + e.clientY - drag.y;
+      layout();
+    },
+    true,
+  );
   const endDrag = (e) => {
     if (!drag || e.pointerId !== drag.id) return;
     e.stopPropagation();
     drag = null;
     suppressClick = true;
-    setTimeout(() => { suppressClick = false; }, 0);
+    setTimeout(() => {
+      suppressClick = false;
+    }, 0);
     wrap.classList.remove('panning');
   };
   wrap.addEventListener('pointerup', endDrag, true);
   wrap.addEventListener('pointercancel', endDrag, true);
-  wrap.addEventListener('click', (e) => {
-    if (panTool || spaceHeld || suppressClick) { e.stopPropagation(); e.preventDefault(); }
-  }, true);
-  wrap.addEventListener('auxclick', (e) => { if (e.button === 1) e.preventDefault(); });
-  wrap.addEventListener('pointerenter', () => { pointerInside = true; });
-  wrap.addEventListener('pointerleave', () => { pointerInside = false; });
+  wrap.addEventListener(
+    'click',
+    (e) => {
+      if (panTool || spaceHeld || suppressClick) {
+        e.stopPropagation();
+        e.preventDefault();
+      }
+    },
+    true,
+  );
+  wrap.addEventListener('auxclick', (e) => {
+    if (e.button === 1) e.preventDefault();
+  });
+  wrap.addEventListener('pointerenter', () => {
+    pointerInside = true;
+  });
+  wrap.addEventListener('pointerleave', () => {
+    pointerInside = false;
+  });
   // Space held with the pointer over the picture: pan (it does not fix then).
-  const typing = (el) => el && (el.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA', 'BUTTON'].includes(el.tagName));
-  document.addEventListener('keydown', (e) => {
-    if (e.key !== ' ' || !pointerInside || typing(e.target)) return;
-    e.preventDefault();
-    e.stopPropagation();
-    if (!spaceHeld) { spaceHeld = true; layout(); }
-  }, true);
-  document.addEventListener('keyup', (e) => {
-    if (e.key === ' ' && spaceHeld) { spaceHeld = false; layout(); }
-  }, true);
+  const typing = (el) =>
+    el && (el.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA', 'BUTTON'].includes(el.tagName));
+  document.addEventListener(
+    'keydown',
+    (e) => {
+      if (e.key !== ' ' || !pointerInside || typing(e.target)) return;
+      e.preventDefault();
+      e.stopPropagation();
+      if (!spaceHeld) {
+        spaceHeld = true;
+        layout();
+      }
+    },
+    true,
+  );
+  document.addEventListener(
+    'keyup',
+    (e) => {
+      if (e.key === ' ' && spaceHeld) {
+        spaceHeld = false;
+        layout();
+      }
+    },
+    true,
+  );
   view.addEventListener('keydown', (e) => {
     const d = 0.1 * Math.min(wrap.clientWidth, wrap.clientHeight);
     const moves = { ArrowLeft: [d, 0], ArrowRight: [-d, 0], ArrowUp: [0, d], ArrowDown: [0, -d] };
@@ -286,17 +374,29 @@ export function initViewport() {
   });
 
   // New images, new canvases (overlays added by other modules) and resizes.
-  new MutationObserver(() => { fit = true; layout(); })
-    .observe(view, { attributes: true, attributeFilter: ['width', 'height'] });
+  new MutationObserver(() => {
+    fit = true;
+    layout();
+  }).observe(view, { attributes: true, attributeFilter: ['width', 'height'] });
   new MutationObserver(layout).observe(wrap, { childList: true });
-  let lastWidth = -1;  // only width changes matter (layout sets the height)
+  let lastWidth = -1; // only width changes matter (layout sets the height)
   new ResizeObserver(() => {
-    if (wrap.clientWidth !== lastWidth) { lastWidth = wrap.clientWidth; layout(); }
+    if (wrap.clientWidth !== lastWidth) {
+      lastWidth = wrap.clientWidth;
+      layout();
+    }
   }).observe(wrap);
   window.addEventListener('resize', layout);
   applyBackground();
   layout();
-  return { layout, zoomTo, showFit, get scale() { return scale; } };
+  return {
+    layout,
+    zoomTo,
+    showFit,
+    get scale() {
+      return scale;
+    },
+  };
 }
 
 function loadUi() {
@@ -308,9 +408,15 @@ function loadUi() {
       if (typeof s.split === 'boolean') ui.split = s.split;
       if (Number.isFinite(s.splitPos) && s.splitPos >= 0 && s.splitPos <= 1) ui.splitPos = s.splitPos;
     }
-  } catch { /* a malformed entry: defaults */ }
+  } catch {
+    /* a malformed entry: defaults */
+  }
   return ui;
 }
 function saveUi(ui) {
-  try { localStorage.setItem(UI_KEY, JSON.stringify(ui)); } catch { /* storage disabled */ }
+  try {
+    localStorage.setItem(UI_KEY, JSON.stringify(ui));
+  } catch {
+    /* storage disabled */
+  }
 }

@@ -31,7 +31,8 @@ const OWN_ATTRIBUTES = new Set(['state']);
 
 let sheet = null;
 function styles() {
-  if (sheet || typeof CSSStyleSheet === 'undefined' || !('replaceSync' in CSSStyleSheet.prototype)) return sheet;
+  if (sheet || typeof CSSStyleSheet === 'undefined' || !('replaceSync' in CSSStyleSheet.prototype))
+    return sheet;
   sheet = new CSSStyleSheet();
   sheet.replaceSync(`
     :host { display: inline-block; max-width: 100%; vertical-align: top; }
@@ -62,13 +63,13 @@ export class WholetoneImage extends HTMLElement {
     this._error.hidden = true;
     root.append(this._canvas, this._error);
     this._wt = null;
-    this._specs = null;          // {params, presets} once the engine is up
+    this._specs = null; // {params, presets} once the engine is up
     this._loadedSrc = null;
     this._dirty = false;
     this._busy = false;
     this._abort = null;
     this._optimising = false;
-    this._recovered = false;     // a crash was recovered from since the last good render
+    this._recovered = false; // a crash was recovered from since the last good render
     this._observer = new MutationObserver((records) => {
       if (records.some((r) => this._relevant(r.attributeName))) this._schedule();
     });
@@ -88,13 +89,21 @@ export class WholetoneImage extends HTMLElement {
   }
 
   // The engine instance (see wholetone.mjs), e.g. for fix() or exportSvg().
-  get wholetone() { return this._wt; }
-  get canvas() { return this._canvas; }
+  get wholetone() {
+    return this._wt;
+  }
+  get canvas() {
+    return this._canvas;
+  }
   exportPng() {
-    return this._wt ? this._wt.exportPng() : Promise.reject(new Error('the element has no engine (not on a page?)'));
+    return this._wt
+      ? this._wt.exportPng()
+      : Promise.reject(new Error('the element has no engine (not on a page?)'));
   }
   exportSvg() {
-    return this._wt ? this._wt.exportSvg() : Promise.reject(new Error('the element has no engine (not on a page?)'));
+    return this._wt
+      ? this._wt.exportSvg()
+      : Promise.reject(new Error('the element has no engine (not on a page?)'));
   }
 
   _relevant(name) {
@@ -134,14 +143,16 @@ export class WholetoneImage extends HTMLElement {
     if (presetName) {
       const preset = this._specs.presets.find((p) => p.name === presetName);
       if (!preset) {
-        throw new Error(`unknown preset '${presetName}' (one of: ${this._specs.presets.map((p) => p.name).join('; ')})`);
+        throw new Error(
+          `unknown preset '${presetName}' (one of: ${this._specs.presets.map((p) => p.name).join('; ')})`,
+        );
       }
       Object.assign(values, preset.values);
     }
     for (const p of this._specs.params) {
       if (!this.hasAttribute(p.name)) continue;
       const v = this.getAttribute(p.name).trim();
-      values[p.name] = p.type === 'bool' && v === '' ? 1 : v;  // strings: the engine parses them as the CLI does
+      values[p.name] = p.type === 'bool' && v === '' ? 1 : v; // strings: the engine parses them as the CLI does
     }
     return values;
   }
@@ -166,9 +177,13 @@ export class WholetoneImage extends HTMLElement {
     this._error.textContent = `wholetone: ${message}`;
     this._error.hidden = false;
     this._setState('error');
-    this.dispatchEvent(new CustomEvent('wholetone-error', {
-      bubbles: true, composed: true, detail: { message, error },
-    }));
+    this.dispatchEvent(
+      new CustomEvent('wholetone-error', {
+        bubbles: true,
+        composed: true,
+        detail: { message, error },
+      }),
+    );
   }
 
   _onFrame(frame) {
@@ -181,7 +196,11 @@ export class WholetoneImage extends HTMLElement {
     const c = this._canvas;
     if (c.width !== frame.width) c.width = frame.width;
     if (c.height !== frame.height) c.height = frame.height;
-    c.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(frame.pixels), frame.width, frame.height), 0, 0);
+    c.getContext('2d').putImageData(
+      new ImageData(new Uint8ClampedArray(frame.pixels), frame.width, frame.height),
+      0,
+      0,
+    );
     c.hidden = false;
   }
 
@@ -189,7 +208,8 @@ export class WholetoneImage extends HTMLElement {
     const src = this.getAttribute('src');
     const ctl = new AbortController();
     this._abort = ctl;
-    if (!src) {  // nothing to show (yet)
+    if (!src) {
+      // nothing to show (yet)
       this._canvas.hidden = true;
       this._error.hidden = true;
       this._setState('empty');
@@ -197,7 +217,10 @@ export class WholetoneImage extends HTMLElement {
     }
     try {
       if (!this._wt) {
-        const wt = createWholetone({ onFrame: (f) => this._onFrame(f), onCrash: (err) => this._onCrash(wt, err) });
+        const wt = createWholetone({
+          onFrame: (f) => this._onFrame(f),
+          onCrash: (err) => this._onCrash(wt, err),
+        });
         this._wt = wt;
       }
       const wt = this._wt;
@@ -226,13 +249,16 @@ export class WholetoneImage extends HTMLElement {
       this._error.textContent = '';
       this._recovered = false;
       this._setState('done');
-      this.dispatchEvent(new CustomEvent('wholetone-done', {
-        bubbles: true, composed: true,
-        detail: { width: shown.width, height: shown.height, regions: seg.regions, progress },
-      }));
+      this.dispatchEvent(
+        new CustomEvent('wholetone-done', {
+          bubbles: true,
+          composed: true,
+          detail: { width: shown.width, height: shown.height, regions: seg.regions, progress },
+        }),
+      );
     } catch (error) {
       this._optimising = false;
-      if ((error && error.name === 'AbortError') || this._dirty || !this.isConnected) return;  // superseded
+      if ((error && error.name === 'AbortError') || this._dirty || !this.isConnected) return; // superseded
       // A crash is handled by _onCrash (which renders again once).
       if (this._wt === null || !this._wt.alive) return;
       this._showError(error);

@@ -20,7 +20,7 @@
 // paused). After terminate(), or if the engine crashes (a wasm trap: the
 // worker reports a fatal error), every call rejects and `alive` is false;
 // create a new instance to go on.
-import '../protocol.js';  // a classic script: defines globalThis.WholetoneProtocol
+import '../protocol.js'; // a classic script: defines globalThis.WholetoneProtocol
 
 const P = globalThis.WholetoneProtocol;
 const defaultWorkerUrl = new URL('../worker/worker.js', import.meta.url);
@@ -54,24 +54,33 @@ async function readSource(source) {
   if (typeof ImageData !== 'undefined' && source instanceof ImageData) {
     return { pixels: source.data.slice().buffer, width: source.width, height: source.height };
   }
-  if (source && typeof source === 'object' && 'width' in source && 'height' in source &&
-      typeof OffscreenCanvas !== 'undefined' &&
-      ((typeof ImageBitmap !== 'undefined' && source instanceof ImageBitmap) ||
-       (typeof HTMLImageElement !== 'undefined' && source instanceof HTMLImageElement) ||
-       (typeof HTMLCanvasElement !== 'undefined' && source instanceof HTMLCanvasElement) ||
-       source instanceof OffscreenCanvas)) {
-    const w = source.naturalWidth || source.width, h = source.naturalHeight || source.height;
+  if (
+    source &&
+    typeof source === 'object' &&
+    'width' in source &&
+    'height' in source &&
+    typeof OffscreenCanvas !== 'undefined' &&
+    ((typeof ImageBitmap !== 'undefined' && source instanceof ImageBitmap) ||
+      (typeof HTMLImageElement !== 'undefined' && source instanceof HTMLImageElement) ||
+      (typeof HTMLCanvasElement !== 'undefined' && source instanceof HTMLCanvasElement) ||
+      source instanceof OffscreenCanvas)
+  ) {
+    const w = source.naturalWidth || source.width,
+      h = source.naturalHeight || source.height;
     if (!w || !h) throw new Error('the image has no pixels (not loaded yet?)');
     const c = new OffscreenCanvas(w, h);
     const ctx = c.getContext('2d');
     ctx.drawImage(source, 0, 0);
     return { pixels: ctx.getImageData(0, 0, w, h).data.buffer, width: w, height: h };
   }
-  throw new Error('load() needs a URL, Blob, ArrayBuffer, typed array, ImageData, ImageBitmap, image or canvas');
+  throw new Error(
+    'load() needs a URL, Blob, ArrayBuffer, typed array, ImageData, ImageBitmap, image or canvas',
+  );
 }
 
 function draw(target, frame) {
-  const canvas = target && target.canvas && typeof target.putImageData === 'function' ? target.canvas : target;
+  const canvas =
+    target && target.canvas && typeof target.putImageData === 'function' ? target.canvas : target;
   if (!canvas || typeof canvas.getContext !== 'function') throw new Error('render() needs a canvas');
   if (canvas.width !== frame.width) canvas.width = frame.width;
   if (canvas.height !== frame.height) canvas.height = frame.height;
@@ -89,14 +98,17 @@ function draw(target, frame) {
 //                      (a wasm trap, a failed start), not after terminate()
 export function createWholetone(options = {}) {
   const worker = new Worker(options.workerUrl || defaultWorkerUrl);
-  const pending = new Map();     // id -> {resolve, reject}
+  const pending = new Map(); // id -> {resolve, reject}
   const progressListeners = new Set();
   let nextId = 1;
-  let dead = null;               // an Error once terminated or crashed
+  let dead = null; // an Error once terminated or crashed
   let isReady = false;
   let resolveReady, rejectReady;
-  const ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
-  ready.catch(() => {});         // a rejection is reported by each call instead
+  const ready = new Promise((res, rej) => {
+    resolveReady = res;
+    rejectReady = rej;
+  });
+  ready.catch(() => {}); // a rejection is reported by each call instead
 
   function die(err, crashed = true) {
     if (dead) return;
@@ -111,7 +123,8 @@ export function createWholetone(options = {}) {
   }
   worker.onmessage = (e) => {
     const msg = e.data;
-    if (!msg || msg.v !== P.VERSION) return die(new Error(`the worker speaks protocol ${msg && msg.v}, not ${P.VERSION}`));
+    if (!msg || msg.v !== P.VERSION)
+      return die(new Error(`the worker speaks protocol ${msg && msg.v}, not ${P.VERSION}`));
     if (msg.type === 'ready') {
       isReady = true;
       return resolveReady({ version: msg.version, params: msg.params.params, presets: msg.params.presets });
@@ -201,16 +214,24 @@ export function createWholetone(options = {}) {
       if (dead) return Promise.reject(dead);
       if (signal && signal.aborted) return Promise.reject(abortError(signal));
       return new Promise((resolve, reject) => {
-        let started = false;   // progress before the 'anneal' reply is from an older run
+        let started = false; // progress before the 'anneal' reply is from an older run
         const listener = {
           progress(p) {
             if (!started) return;
             if (onProgress) {
-              try { onProgress(p); } catch (err) { setTimeout(() => { throw err; }); }
+              try {
+                onProgress(p);
+              } catch (err) {
+                setTimeout(() => {
+                  throw err;
+                });
+              }
             }
             if (p.done) finish(null, p);
           },
-          fail(err) { finish(err); },
+          fail(err) {
+            finish(err);
+          },
         };
         const onAbort = () => {
           finish(abortError(signal));
@@ -219,24 +240,36 @@ export function createWholetone(options = {}) {
         function finish(err, p) {
           progressListeners.delete(listener);
           if (signal) signal.removeEventListener('abort', onAbort);
-          if (err) reject(err); else resolve(p);
+          if (err) reject(err);
+          else resolve(p);
         }
         progressListeners.add(listener);
         if (signal) signal.addEventListener('abort', onAbort, { once: true });
-        call('anneal', {}).then(() => { started = true; }, (err) => finish(err));
+        call('anneal', {}).then(
+          () => {
+            started = true;
+          },
+          (err) => finish(err),
+        );
       });
     },
     // Stops the optimiser after its current slice; resolves when it has.
-    async pause() { await call('pause', {}); },
+    async pause() {
+      await call('pause', {});
+    },
     // A new random start with this seed (the photo stays segmented).
-    async restart(seed) { await call('restart', { seed: Number(seed) }); },
+    async restart(seed) {
+      await call('restart', { seed: Number(seed) });
+    },
     // Pins the region under pixel (x, y): 'black' | 'white' | 'free' | 'cycle'.
     // Resolves {region, value, fixes}.
     async fix(x, y, value = 'cycle') {
       const r = await call('fix', { x, y, value });
       return { region: r.region, value: r.value, fixes: r.fixes };
     },
-    async clearFixes() { await call('clearFixes', {}); },
+    async clearFixes() {
+      await call('clearFixes', {});
+    },
     // The current picture as ImageData: 'result' | 'segments' | 'mean' | 'original'.
     async frame(view = 'result') {
       const f = await call('view', { view });
@@ -261,12 +294,18 @@ export function createWholetone(options = {}) {
       return new Blob([r.text], { type: r.mime });
     },
     // False once terminated or crashed (every call then rejects).
-    get alive() { return !dead; },
+    get alive() {
+      return !dead;
+    },
     // Stops the worker; pending and later calls reject.
-    terminate() { die(new Error('this wholetone instance was terminated'), false); },
+    terminate() {
+      die(new Error('this wholetone instance was terminated'), false);
+    },
     // Diagnostics: makes the engine trap, as a crash inside wasm would (the
     // instance dies; tests use it to exercise recovery).
-    async selfTest(kind = 'trap') { await call('selfTest', { kind }); },
+    async selfTest(kind = 'trap') {
+      await call('selfTest', { kind });
+    },
   };
   return api;
 }

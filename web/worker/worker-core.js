@@ -33,26 +33,32 @@
     const session = new Module.Session();
     let running = false;
     let loopQueued = false;
-    let budget = 200;          // region visits per slice, adapted
+    let budget = 200; // region visits per slice, adapted
     let lastFrame = -Infinity;
-    let frameCost = 0;         // ms the last result frame took to render and send
+    let frameCost = 0; // ms the last result frame took to render and send
     let view = 'result';
-    let photoGen = 0;          // counts photos, so a lane result never meets another photo
-    let lanesBroken = false;   // a lane worker could not run: one lane from then on
+    let photoGen = 0; // counts photos, so a lane result never meets another photo
+    let lanesBroken = false; // a lane worker could not run: one lane from then on
 
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
     }
     function sendFrame(id, which) {
       const v = which || view;
-      const pixels = session.render(v);  // a copy, never a view of wasm memory
-      send('frame', id, { width: session.width(), height: session.height(), view: v,
-        pixels: pixels.buffer }, [pixels.buffer]);
+      const pixels = session.render(v); // a copy, never a view of wasm memory
+      send(
+        'frame',
+        id,
+        { width: session.width(), height: session.height(), view: v, pixels: pixels.buffer },
+        [pixels.buffer],
+      );
     }
     function sendProgress(p) {
       send('progress', 0, Object.assign({ running }, p));
     }
-    function fixList() { return session.fixes(); }
+    function fixList() {
+      return session.fixes();
+    }
 
     function loop() {
       loopQueued = false;
@@ -69,7 +75,7 @@
       }
       const dt = Math.max(0.05, now() - t0);
       // Aim at sliceMs per slice; change the budget by at most 2x per slice.
-      budget = Math.max(1, Math.min(budget * 2, Math.max(budget / 2, Math.round(budget * sliceMs / dt))));
+      budget = Math.max(1, Math.min(budget * 2, Math.max(budget / 2, Math.round((budget * sliceMs) / dt))));
       if (p.done) running = false;
       const t = now();
       // Frames at most every frameMs, and rarer for big photos: rendering
@@ -112,9 +118,9 @@
         sendFrameOriginal(msg.id, 'loaded');
       },
       setParams(msg) {
-        session.setParams(msg.values || {});  // validated together, all or nothing
+        session.setParams(msg.values || {}); // validated together, all or nothing
         send('ok', msg.id);
-        if (session.isSegmented()) start();  // live changes reheat a finished run
+        if (session.isSegmented()) start(); // live changes reheat a finished run
       },
       preset(msg) {
         session.applyPreset(String(msg.name));
@@ -128,11 +134,25 @@
         if (view !== 'result') sendFrame(0);
         start();
       },
-      anneal(msg) { start(); send('ok', msg.id); },
-      pause(msg) { running = false; sendProgress(session.progress()); send('ok', msg.id); },
-      cancel(msg) { running = false; sendProgress(session.progress()); send('ok', msg.id); },
+      anneal(msg) {
+        start();
+        send('ok', msg.id);
+      },
+      pause(msg) {
+        running = false;
+        sendProgress(session.progress());
+        send('ok', msg.id);
+      },
+      cancel(msg) {
+        running = false;
+        sendProgress(session.progress());
+        send('ok', msg.id);
+      },
       // Diagnostics: a deliberate wasm trap, to exercise the page's recovery.
-      selfTest(msg) { if (msg.kind === 'trap') Module.selfTestTrap(); send('ok', msg.id); },
+      selfTest(msg) {
+        if (msg.kind === 'trap') Module.selfTestTrap();
+        send('ok', msg.id);
+      },
       restart(msg) {
         const seed = Number(msg.seed);
         session.restart(seed);
@@ -140,13 +160,15 @@
         start();
       },
       fix(msg) {
-        const x = Math.floor(Number(msg.x)), y = Math.floor(Number(msg.y));
+        const x = Math.floor(Number(msg.x)),
+          y = Math.floor(Number(msg.y));
         let value = msg.value;
         if (value === 'cycle') {
           const current = session.fixedValue(session.regionAt(x, y));
           value = current === -1 ? 'black' : current === 1 ? 'white' : 'free';
         }
-        if (!(value in Protocol.fixValues)) throw new Error(`fix value must be black, white, free or cycle, not '${value}'`);
+        if (!(value in Protocol.fixValues))
+          throw new Error(`fix value must be black, white, free or cycle, not '${value}'`);
         const region = session.fixAt(x, y, Protocol.fixValues[value]);
         send('fixed', msg.id, { region, value, fixes: fixList() });
         start();
@@ -168,10 +190,13 @@
       abstract(msg) {
         if (!Protocol.abstractStyles.includes(msg.style))
           throw new Error(`style must be one of ${Protocol.abstractStyles.join('|')}, not '${msg.style}'`);
-        if (msg.values !== undefined && (typeof msg.values !== 'object' || msg.values === null || Array.isArray(msg.values)))
+        if (
+          msg.values !== undefined &&
+          (typeof msg.values !== 'object' || msg.values === null || Array.isArray(msg.values))
+        )
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
-          throw new Error('abstract: reference must be the image file\'s bytes (ArrayBuffer)');
+          throw new Error("abstract: reference must be the image file's bytes (ArrayBuffer)");
         const values = msg.values || {};
         const reference = msg.reference != null ? new Uint8Array(msg.reference) : null;
         let lastSent = -Infinity;
@@ -183,8 +208,19 @@
         };
         const reply = (r, lanes) => {
           r.report.lanes = lanes;
-          send('abstracted', msg.id, { width: r.width, height: r.height, pixels: r.pixels.buffer,
-            png: r.png.buffer, svg: r.svg, report: r.report }, [r.pixels.buffer, r.png.buffer]);
+          send(
+            'abstracted',
+            msg.id,
+            {
+              width: r.width,
+              height: r.height,
+              pixels: r.pixels.buffer,
+              png: r.png.buffer,
+              svg: r.svg,
+              report: r.report,
+            },
+            [r.pixels.buffer, r.png.buffer],
+          );
         };
         const lanes = laneCount(values);
         if (lanes <= 1) {
@@ -197,36 +233,56 @@
         // is only read at the end, so it is checked here.
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
-          try { Module.decodeImage(reference); } catch (e) { throw new Error(`reference image: ${e.message}`); }
+          try {
+            Module.decodeImage(reference);
+          } catch (e) {
+            throw new Error(`reference image: ${e.message}`);
+          }
         }
         const gen = photoGen;
         const photo = session.render('original');
-        const done = new Array(lanes).fill(0), total = new Array(lanes).fill(0);
-        Promise.all(Array.from({ length: lanes }, (_, lane) => env.lanes.run(
-          { pixels: photo.buffer.slice(0), width: session.width(), height: session.height(), style: msg.style, values, lane, lanes },
-          (d, t) => {
-            done[lane] = d;
-            total[lane] = t;
-            const sum = (a) => a.reduce((x, y) => x + y, 0);
-            if (total.every((t) => t > 0)) progress(sum(done), sum(total));
-          }))).then((results) => {
-          if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
-          reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
-        }).catch((e) => {
-          try {
-            // Lane workers that cannot start or that crashed: the same result in
-            // this worker, and one lane from now on.
-            if (e && e.laneWorkerFailed && gen === photoGen) {
-              lanesBroken = true;
-              reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
-              return;
+        const done = new Array(lanes).fill(0),
+          total = new Array(lanes).fill(0);
+        Promise.all(
+          Array.from({ length: lanes }, (_, lane) =>
+            env.lanes.run(
+              {
+                pixels: photo.buffer.slice(0),
+                width: session.width(),
+                height: session.height(),
+                style: msg.style,
+                values,
+                lane,
+                lanes,
+              },
+              (d, t) => {
+                done[lane] = d;
+                total[lane] = t;
+                const sum = (a) => a.reduce((x, y) => x + y, 0);
+                if (total.every((t) => t > 0)) progress(sum(done), sum(total));
+              },
+            ),
+          ),
+        )
+          .then((results) => {
+            if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
+            reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
+          })
+          .catch((e) => {
+            try {
+              // Lane workers that cannot start or that crashed: the same result in
+              // this worker, and one lane from now on.
+              if (e && e.laneWorkerFailed && gen === photoGen) {
+                lanesBroken = true;
+                reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
+                return;
+              }
+            } catch (e2) {
+              e = e2;
             }
-          } catch (e2) {
-            e = e2;
-          }
-          const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
-          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
-        });
+            const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+            send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
+          });
       },
       export(msg) {
         if (msg.format === 'png') {
@@ -247,17 +303,26 @@
       loadFeatures(msg) {
         if (!(msg.bytes instanceof ArrayBuffer)) throw new Error('loadFeatures needs bytes (an ArrayBuffer)');
         const f = session.loadFeatures(new Uint8Array(msg.bytes));
-        send('features', msg.id, { width: f.width, height: f.height, values: f.values.buffer },
-          [f.values.buffer]);
+        send('features', msg.id, { width: f.width, height: f.height, values: f.values.buffer }, [
+          f.values.buffer,
+        ]);
       },
-      clearFeatures(msg) { session.clearFeatures(); send('ok', msg.id); },
+      clearFeatures(msg) {
+        session.clearFeatures();
+        send('ok', msg.id);
+      },
       snapshot(msg) {
         const assignment = session.isSegmented() ? session.bestAssignment().buffer : null;
-        send('snapshot', msg.id, { assignment, regions: session.numRegions() },
-          assignment ? [assignment] : []);
+        send(
+          'snapshot',
+          msg.id,
+          { assignment, regions: session.numRegions() },
+          assignment ? [assignment] : [],
+        );
       },
       restore(msg) {
-        if (msg.fixes !== undefined && !Array.isArray(msg.fixes)) throw new Error('restore: fixes must be a list');
+        if (msg.fixes !== undefined && !Array.isArray(msg.fixes))
+          throw new Error('restore: fixes must be a list');
         if (msg.assignment != null && !(msg.assignment instanceof ArrayBuffer))
           throw new Error('restore: assignment must be an ArrayBuffer or null');
         const fixes = msg.fixes || [];
@@ -268,16 +333,22 @@
         session.setParams(msg.values || {});
         if (msg.features === null) session.clearFeatures();
         else if (msg.features !== undefined)
-          session.setFeatures(int32From(msg.features.values, 'features.values'), msg.features.width, msg.features.height);
+          session.setFeatures(
+            int32From(msg.features.values, 'features.values'),
+            msg.features.width,
+            msg.features.height,
+          );
         if (msg.resegment || !session.isSegmented()) session.segment();
         session.clearFixes();
-        for (const f of fixes) session.fixAt(Math.floor(Number(f.x)), Math.floor(Number(f.y)), Protocol.fixValues[f.value]);
+        for (const f of fixes)
+          session.fixAt(Math.floor(Number(f.x)), Math.floor(Number(f.y)), Protocol.fixValues[f.value]);
         let exact = false;
         if (msg.assignment && msg.assignment.byteLength === session.numRegions()) {
           session.restoreBest(new Uint8Array(msg.assignment));
           exact = true;
         }
-        if (exact) {  // the picture first, so it is drawn when the reply arrives
+        if (exact) {
+          // the picture first, so it is drawn when the reply arrives
           sendProgress(session.progress());
           sendFrame(0);
         }
@@ -295,19 +366,22 @@
       return Math.max(1, Math.min(env.lanes.count, Math.floor(8e6 / Math.max(1, pixels))));
     }
     function int32From(buf, what) {
-      if (!(buf instanceof ArrayBuffer) || buf.byteLength % 4) throw new Error(`${what} must be an ArrayBuffer of 32-bit ids`);
+      if (!(buf instanceof ArrayBuffer) || buf.byteLength % 4)
+        throw new Error(`${what} must be an ArrayBuffer of 32-bit ids`);
       return new Int32Array(buf);
     }
     function sendFrameOriginal(id, type) {
       const pixels = session.render('original');
-      send(type, id, { width: session.width(), height: session.height(), pixels: pixels.buffer },
-        [pixels.buffer]);
+      send(type, id, { width: session.width(), height: session.height(), pixels: pixels.buffer }, [
+        pixels.buffer,
+      ]);
     }
 
     return {
       handle(msg) {
         try {
-          if (!msg || msg.v !== Protocol.VERSION) throw new Error(`unsupported protocol version ${msg && msg.v}`);
+          if (!msg || msg.v !== Protocol.VERSION)
+            throw new Error(`unsupported protocol version ${msg && msg.v}`);
           const h = handlers[msg.type];
           if (!h) throw new Error(`unknown request type '${msg.type}'`);
           h(msg);
@@ -322,7 +396,9 @@
       ready() {
         send('ready', 0, { version: Module.version(), params: Module.paramSpecs() });
       },
-      isRunning() { return running; },
+      isRunning() {
+        return running;
+      },
       session,
     };
   }
@@ -331,10 +407,18 @@
     return {
       handle(msg) {
         try {
-          const result = Module.abstractLane({ pixels: new Uint8Array(msg.pixels), width: msg.width, height: msg.height },
-            msg.style, msg.values || {}, msg.lane, msg.lanes, (done, total) => post({ id: msg.id, type: 'progress', done, total }));
+          const result = Module.abstractLane(
+            { pixels: new Uint8Array(msg.pixels), width: msg.width, height: msg.height },
+            msg.style,
+            msg.values || {},
+            msg.lane,
+            msg.lanes,
+            (done, total) => post({ id: msg.id, type: 'progress', done, total }),
+          );
           const transfer = [result.owner.buffer, result.ownerSize.buffer, result.sizes.buffer];
-          if (result.shapes) for (const k of ['region', 'area', 'colour', 'contours', 'hole', 'points', 'xy']) transfer.push(result.shapes[k].buffer);
+          if (result.shapes)
+            for (const k of ['region', 'area', 'colour', 'contours', 'hole', 'points', 'xy'])
+              transfer.push(result.shapes[k].buffer);
           post({ id: msg.id, type: 'lane', result }, transfer);
         } catch (e) {
           // A trap leaves this lane worker's engine unusable: `fatal` asks for a new one.

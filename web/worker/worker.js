@@ -15,18 +15,21 @@ const laneWorkers = [];
 let laneSeq = 0;
 const laneFailure = (message) => Object.assign(new Error(message), { laneWorkerFailed: true });
 const lanes = {
-  count: typeof Worker === 'undefined' ? 1
-    : Math.max(1, Math.min(8, (self.navigator && self.navigator.hardwareConcurrency) || 1)),
+  count:
+    typeof Worker === 'undefined'
+      ? 1
+      : Math.max(1, Math.min(8, (self.navigator && self.navigator.hardwareConcurrency) || 1)),
   run(request, onProgress) {
     const id = ++laneSeq;
     let w;
     try {
-      w = laneWorkers[request.lane] ||
-        (laneWorkers[request.lane] = new Worker(base + 'worker/lane-worker.js'));
+      w =
+        laneWorkers[request.lane] || (laneWorkers[request.lane] = new Worker(base + 'worker/lane-worker.js'));
     } catch (e) {
       return Promise.reject(laneFailure('a region-growth lane worker could not start: ' + e.message));
     }
-    const drop = () => {  // a broken lane worker is replaced next time
+    const drop = () => {
+      // a broken lane worker is replaced next time
       w.terminate();
       if (laneWorkers[request.lane] === w) laneWorkers[request.lane] = undefined;
     };
@@ -34,11 +37,17 @@ const lanes = {
       const onMessage = (e) => {
         const m = e.data;
         if (!m || m.id !== id) return;
-        if (m.type === 'progress') { onProgress(m.done, m.total); return; }
+        if (m.type === 'progress') {
+          onProgress(m.done, m.total);
+          return;
+        }
         w.removeEventListener('message', onMessage);
         w.removeEventListener('error', onError);
         if (m.type === 'lane') return resolve(m.result);
-        if (m.fatal) { drop(); return reject(laneFailure(m.message)); }
+        if (m.fatal) {
+          drop();
+          return reject(laneFailure(m.message));
+        }
         reject(new Error(m.message));
       };
       const onError = (e) => {
@@ -54,12 +63,23 @@ const lanes = {
   },
 };
 
-createWholetone({ locateFile: (p) => base + 'engine/' + p }).then((Module) => {
-  core = createWorkerCore(Module, (msg, transfer) => self.postMessage(msg, transfer || []),
-    WholetoneProtocol, { lanes });
-  core.ready();
-  while (queue.length) core.handle(queue.shift());
-}, (err) => {
-  self.postMessage({ v: WholetoneProtocol.VERSION, id: 0, type: 'error',
-    message: 'the engine failed to load: ' + (err && err.message ? err.message : String(err)) });
-});
+createWholetone({ locateFile: (p) => base + 'engine/' + p }).then(
+  (Module) => {
+    core = createWorkerCore(
+      Module,
+      (msg, transfer) => self.postMessage(msg, transfer || []),
+      WholetoneProtocol,
+      { lanes },
+    );
+    core.ready();
+    while (queue.length) core.handle(queue.shift());
+  },
+  (err) => {
+    self.postMessage({
+      v: WholetoneProtocol.VERSION,
+      id: 0,
+      type: 'error',
+      message: 'the engine failed to load: ' + (err && err.message ? err.message : String(err)),
+    });
+  },
+);

@@ -22,12 +22,16 @@ import path from 'node:path';
 export function ensureCbc() {
   if (spawnSync('dpkg', ['-s', 'coinor-cbc'], { stdio: 'ignore' }).status === 0) return;
   console.error('optimality: installing coinor-cbc from Debian (benchmark only)');
-  let r = spawnSync('apt-get', ['install', '-y', 'coinor-cbc'], { stdio: 'inherit',
-    env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' } });
+  let r = spawnSync('apt-get', ['install', '-y', 'coinor-cbc'], {
+    stdio: 'inherit',
+    env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' },
+  });
   if (r.status !== 0) {
     spawnSync('apt-get', ['update'], { stdio: 'inherit' });
-    r = spawnSync('apt-get', ['install', '-y', 'coinor-cbc'], { stdio: 'inherit',
-      env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' } });
+    r = spawnSync('apt-get', ['install', '-y', 'coinor-cbc'], {
+      stdio: 'inherit',
+      env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' },
+    });
   }
   if (r.status !== 0) throw new Error('could not install coinor-cbc');
 }
@@ -38,13 +42,17 @@ const pw = (d, k) => (d > 0 ? Math.pow(d, k) : 0);
 export function energyOf(g, x) {
   const wh = g.width * g.height;
   const w = g.weights;
-  let col = 0, black = 0;
+  let col = 0,
+    black = 0;
   g.regions.forEach((r, i) => {
-    col += r.area * (x[i] ? r.dBlack : r.dWhite) / wh;
+    col += (r.area * (x[i] ? r.dBlack : r.dWhite)) / wh;
     if (x[i]) black += r.area;
   });
   const area = Math.abs(black / wh - g.targetArea);
-  let sumLp = 0, sumL = 0, alike = 0, opp = 0;
+  let sumLp = 0,
+    sumL = 0,
+    alike = 0,
+    opp = 0;
   for (const e of g.edges) {
     const de = pw(e.d, g.exponent);
     sumLp += e.length * e.p;
@@ -57,8 +65,14 @@ export function energyOf(g, x) {
   let group = 0;
   const nf = g.numFeatures || 0;
   if (nf > 0) {
-    const u = new Array(nf).fill(0), n = new Array(nf).fill(0);
-    g.regions.forEach((r, i) => { if (r.feature >= 0) { n[r.feature]++; if (x[i]) u[r.feature]++; } });
+    const u = new Array(nf).fill(0),
+      n = new Array(nf).fill(0);
+    g.regions.forEach((r, i) => {
+      if (r.feature >= 0) {
+        n[r.feature]++;
+        if (x[i]) u[r.feature]++;
+      }
+    });
     for (let k = 0; k < nf; ++k) if (n[k] > 0) group += 1 - Math.abs(2 * u[k] - n[k]) / n[k];
     group /= nf;
   }
@@ -83,16 +97,20 @@ export function writeLp(g, scale = 1e6) {
   const binaries = [];
   g.regions.forEach((r, i) => {
     binaries.push(`x${i}`);
-    offset += w.col * r.area * r.dWhite / wh / ws;
-    add(`x${i}`, w.col * r.area * (r.dBlack - r.dWhite) / wh / ws);
+    offset += (w.col * r.area * r.dWhite) / wh / ws;
+    add(`x${i}`, (w.col * r.area * (r.dBlack - r.dWhite)) / wh / ws);
     if (r.fixed === 0 || r.fixed === 1) bounds.push(`x${i} = ${r.fixed}`);
   });
-  let sumLp = 0, sumL = 0;
-  for (const e of g.edges) { sumLp += e.length * e.p; sumL += e.length; }
+  let sumLp = 0,
+    sumL = 0;
+  for (const e of g.edges) {
+    sumLp += e.length * e.p;
+    sumL += e.length;
+  }
   g.edges.forEach((e, k) => {
     const de = pw(e.d, g.exponent);
-    const ca = sumLp > 0 ? w.alike * e.length * de * e.p / sumLp / ws : 0;
-    const co = sumL > 0 ? w.opp * e.length * (1 - de) / sumL / ws : 0;
+    const ca = sumLp > 0 ? (w.alike * e.length * de * e.p) / sumLp / ws : 0;
+    const co = sumL > 0 ? (w.opp * e.length * (1 - de)) / sumL / ws : 0;
     offset += ca;
     const cz = co - ca;
     if (cz === 0) return;
@@ -115,7 +133,9 @@ export function writeLp(g, scale = 1e6) {
   const nf = g.numFeatures || 0;
   if (w.group > 0 && nf > 0) {
     const members = Array.from({ length: nf }, () => []);
-    g.regions.forEach((r, i) => { if (r.feature >= 0) members[r.feature].push(i); });
+    g.regions.forEach((r, i) => {
+      if (r.feature >= 0) members[r.feature].push(i);
+    });
     members.forEach((m, k) => {
       const n = m.length;
       if (!n) return;
@@ -128,7 +148,13 @@ export function writeLp(g, scale = 1e6) {
       bounds.push(`0 <= s${k} <= ${n}`);
     });
   }
-  const lines = ['Minimize', ' obj: ' + ([...obj].map(([v, c]) => `${c >= 0 ? '+' : '-'} ${num(Math.abs(c) * scale)} ${v}`).join('\n  ') || '0 x0'), 'Subject To'];
+  const lines = [
+    'Minimize',
+    ' obj: ' +
+      ([...obj].map(([v, c]) => `${c >= 0 ? '+' : '-'} ${num(Math.abs(c) * scale)} ${v}`).join('\n  ') ||
+        '0 x0'),
+    'Subject To',
+  ];
   cons.forEach((c, i) => lines.push(` c${i}: ${c}`));
   lines.push('Bounds', ...bounds.map((b) => ' ' + b), 'Binaries', ' ' + binaries.join(' '), 'End', '');
   return { lp: lines.join('\n'), offset, scale };
@@ -154,8 +180,24 @@ export function solveGraph(graphPath, { timeLimit = 60, workDir }) {
   const solPath = `${lpPath}.sol`;
   writeFileSync(lpPath, lp);
   const t0 = performance.now();
-  const r = spawnSync('cbc', [lpPath, 'sec', String(timeLimit), 'threads', '1', 'ratioGap', '0',
-    'allowableGap', '1e-7', 'solve', 'solution', solPath], { encoding: 'utf8', maxBuffer: 64 << 20 });
+  const r = spawnSync(
+    'cbc',
+    [
+      lpPath,
+      'sec',
+      String(timeLimit),
+      'threads',
+      '1',
+      'ratioGap',
+      '0',
+      'allowableGap',
+      '1e-7',
+      'solve',
+      'solution',
+      solPath,
+    ],
+    { encoding: 'utf8', maxBuffer: 64 << 20 },
+  );
   const ms = performance.now() - t0;
   if (r.status !== 0) throw new Error(`cbc failed: ${r.stderr || r.stdout}`);
   const out = r.stdout;

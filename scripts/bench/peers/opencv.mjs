@@ -15,17 +15,22 @@ function sh(cmd, opts = {}) {
 let built = null;
 export function ensureOpenCvPeer(root) {
   if (built) return built;
-  sh('dpkg -s libopencv-contrib-dev >/dev/null 2>&1 || ' +
-     '(export DEBIAN_FRONTEND=noninteractive; apt-get install -y -qq libopencv-contrib-dev >/dev/null 2>&1 || ' +
-     '(apt-get update -qq && apt-get install -y -qq libopencv-contrib-dev >/dev/null))');
+  sh(
+    'dpkg -s libopencv-contrib-dev >/dev/null 2>&1 || ' +
+      '(export DEBIAN_FRONTEND=noninteractive; apt-get install -y -qq libopencv-contrib-dev >/dev/null 2>&1 || ' +
+      '(apt-get update -qq && apt-get install -y -qq libopencv-contrib-dev >/dev/null))',
+  );
   const src = path.join(root, 'scripts/bench/peers/opencv_seg.cpp');
   const lib = path.join(root, 'build/native/libwt_engine.a');
   const out = path.join(root, 'build/bench/opencv_seg');
   mkdirSync(path.dirname(out), { recursive: true });
-  const stale = !existsSync(out) || statSync(out).mtimeMs < Math.max(statSync(src).mtimeMs, statSync(lib).mtimeMs);
+  const stale =
+    !existsSync(out) || statSync(out).mtimeMs < Math.max(statSync(src).mtimeMs, statSync(lib).mtimeMs);
   if (stale) {
-    sh(`g++ -O2 -std=c++17 -I${root}/engine/include -I/usr/include/opencv4 ${src} ${lib} ` +
-       `-lopencv_ximgproc -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -o ${out}`);
+    sh(
+      `g++ -O2 -std=c++17 -I${root}/engine/include -I/usr/include/opencv4 ${src} ${lib} ` +
+        `-lopencv_ximgproc -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -o ${out}`,
+    );
   }
   built = out;
   return out;
@@ -35,7 +40,9 @@ export function ensureOpenCvPeer(root) {
 export function groundTruths(dataDir, photoPath) {
   const m = path.basename(photoPath).match(/^(bsds_\d+)\.jpg$/);
   if (!m) return [];
-  return readdirSync(dataDir).filter((f) => f.startsWith(`${m[1]}_gt`) && f.endsWith('.png')).sort()
+  return readdirSync(dataDir)
+    .filter((f) => f.startsWith(`${m[1]}_gt`) && f.endsWith('.png'))
+    .sort()
     .map((f) => path.join(dataDir, f));
 }
 
@@ -54,17 +61,26 @@ export function alternate(ctx, peerArgs, ours) {
   const us = ours.map(() => ({ wall: [], cpu: [], json: null }));
   for (let i = 0; i < ctx.reps; ++i) {
     const runPeer = () => {
-      peer.json = JSON.parse(sh(`${exe} ${[ctx.photo, ...peerArgs, '--reps', '1'].map((a) => `'${a}'`).join(' ')}`));
+      peer.json = JSON.parse(
+        sh(`${exe} ${[ctx.photo, ...peerArgs, '--reps', '1'].map((a) => `'${a}'`).join(' ')}`),
+      );
       peer.wall.push(peer.json.ms);
       peer.cpu.push(peer.json.cpuMs);
     };
-    const runOurs = () => ours.forEach((args, k) => {
-      const r = ctx.runCli('native', args);
-      us[k].json = r.json;
-      us[k].wall.push(r.json.timings.segment);
-      us[k].cpu.push(r.json.cpuTimings.segment);
-    });
-    if (i % 2) { runOurs(); runPeer(); } else { runPeer(); runOurs(); }
+    const runOurs = () =>
+      ours.forEach((args, k) => {
+        const r = ctx.runCli('native', args);
+        us[k].json = r.json;
+        us[k].wall.push(r.json.timings.segment);
+        us[k].cpu.push(r.json.cpuTimings.segment);
+      });
+    if (i % 2) {
+      runOurs();
+      runPeer();
+    } else {
+      runPeer();
+      runOurs();
+    }
   }
   const fold = (x) => ({ wallMs: median(x.wall), cpuMs: median(x.cpu), json: x.json });
   return { peer: fold(peer), ours: us.map(fold) };
@@ -73,14 +89,23 @@ export function alternate(ctx, peerArgs, ours) {
 // One harness peer row: ms and compare are CPU medians (ratio ours/peer);
 // extra holds wall medians, region counts, boundary recall and memory.
 export function peerRow(name, r, k) {
-  const p = r.peer, o = r.ours[k];
+  const p = r.peer,
+    o = r.ours[k];
   return {
-    name, ms: p.cpuMs, compare: o.cpuMs,
+    name,
+    ms: p.cpuMs,
+    compare: o.cpuMs,
     extra: {
-      peerWallMs: p.wallMs, ourWallMs: o.wallMs, peerCpuMs: p.cpuMs, ourCpuMs: o.cpuMs,
-      peerRegions: p.json.regions, ourRegions: o.json.regions,
-      peerBR: p.json.boundaryRecall, ourBR: o.json.eval?.boundaryRecall,
-      ourPeakRssKb: o.json.peakRssKb, peerPeakRssKb: p.json.peakRssKb,
+      peerWallMs: p.wallMs,
+      ourWallMs: o.wallMs,
+      peerCpuMs: p.cpuMs,
+      ourCpuMs: o.cpuMs,
+      peerRegions: p.json.regions,
+      ourRegions: o.json.regions,
+      peerBR: p.json.boundaryRecall,
+      ourBR: o.json.eval?.boundaryRecall,
+      ourPeakRssKb: o.json.peakRssKb,
+      peerPeakRssKb: p.json.peakRssKb,
     },
   };
 }

@@ -11,8 +11,16 @@ export default {
     { label: 'tiger 481x321 ~1240 seeds', path: `${dataDir}/bsds_108005.jpg` },
     ...(full ? [{ label: 'tiger 1024x680 ~3970 seeds', path: resized1024('bsds_108005.jpg') }] : []),
   ],
-  args: (photo, out) => ['abstract', photo, '-o', `${out}.png`, '--json', '--growth-threads', '2',
-    ...(photo.includes('1024x680') ? ['--detail-threshold', '1.5'] : [])],
+  args: (photo, out) => [
+    'abstract',
+    photo,
+    '-o',
+    `${out}.png`,
+    '--json',
+    '--growth-threads',
+    '2',
+    ...(photo.includes('1024x680') ? ['--detail-threshold', '1.5'] : []),
+  ],
   timeMs: (json) => json.timings.abstract,
   extra: (json) => ({
     seeds: json.seeds.count,

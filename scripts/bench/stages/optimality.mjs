@@ -30,16 +30,28 @@ export default {
     mkdirSync(work, { recursive: true });
     method = method || pickMethod(native);
     const out = [];
-    for (const p of photos) kMixes.forEach((mix, k) => {
-      const link = path.join(work, `${p.replace(/\.\w+$/, '')}-mix${k}.jpg`);
-      if (!existsSync(link)) symlinkSync(path.join(dataDir, p), link);
-      table.set(link, mix);
-      out.push({ label: `${p.replace(/\.jpg$/, '')} ${mix.name}`, path: link });
-    });
+    for (const p of photos)
+      kMixes.forEach((mix, k) => {
+        const link = path.join(work, `${p.replace(/\.\w+$/, '')}-mix${k}.jpg`);
+        if (!existsSync(link)) symlinkSync(path.join(dataDir, p), link);
+        table.set(link, mix);
+        out.push({ label: `${p.replace(/\.jpg$/, '')} ${mix.name}`, path: link });
+      });
     return out;
   },
-  args: (photo, out) => ['threshold', photo, ...method, ...table.get(photo).flags, '-o', `${out}.png`,
-    '--report', `${out}.report.json`, '--dump-graph', `${out}.graph.json`, '--json'],
+  args: (photo, out) => [
+    'threshold',
+    photo,
+    ...method,
+    ...table.get(photo).flags,
+    '-o',
+    `${out}.png`,
+    '--report',
+    `${out}.report.json`,
+    '--dump-graph',
+    `${out}.graph.json`,
+    '--json',
+  ],
   timeMs: (json) => json.timings.anneal,
   peers: async (ctx) => {
     const out = path.join(ctx.tmpDir, `optimality-${path.basename(ctx.input.path)}`);
@@ -47,10 +59,24 @@ export default {
     const report = JSON.parse(readFileSync(`${out}.report.json`, 'utf8'));
     const ours = energyOf(sol.graph, report.assignment).total;
     const ref = sol.proven ? sol.energy.total : Math.min(sol.energy.total, ours);
-    const gapPct = 100 * (ours - ref) / ref;
-    console.log(`  optimality ${ctx.input.label}: N=${sol.graph.regions.length} ours ${ours.toFixed(8)} ` +
-      `optimum ${sol.energy.total.toFixed(8)} (${sol.proven ? 'proven' : 'not proven, bound ' + sol.bound}) gap ${gapPct.toFixed(4)} %`);
-    return [{ name: 'cbc-optimum', ms: sol.ms, extra: { ours, optimum: sol.energy.total, proven: sol.proven,
-      bound: sol.bound, gapPct, regions: sol.graph.regions.length } }];
+    const gapPct = (100 * (ours - ref)) / ref;
+    console.log(
+      `  optimality ${ctx.input.label}: N=${sol.graph.regions.length} ours ${ours.toFixed(8)} ` +
+        `optimum ${sol.energy.total.toFixed(8)} (${sol.proven ? 'proven' : 'not proven, bound ' + sol.bound}) gap ${gapPct.toFixed(4)} %`,
+    );
+    return [
+      {
+        name: 'cbc-optimum',
+        ms: sol.ms,
+        extra: {
+          ours,
+          optimum: sol.energy.total,
+          proven: sol.proven,
+          bound: sol.bound,
+          gapPct,
+          regions: sol.graph.regions.length,
+        },
+      },
+    ];
   },
 };

@@ -23,11 +23,24 @@ export default {
   peers: async (ctx) => {
     const gts = groundTruths(ctx.dataDir, ctx.photo);
     const evalArgs = gts.length ? ['--eval', gts.join(',')] : [];
-    const r = alternate(ctx, ['--method', 'fh', '--sigma', '0.5', '--k', '300', '--min', '20',
-      ...(gts.length ? ['--gt', gts.join(',')] : [])], [
-      ['segment', ctx.photo, ...fhArgs, '--fh-graph', '8-connected', '--json', ...evalArgs],
-      ['segment', ctx.photo, ...fhArgs, '--fh-graph', '4-connected', '--json', ...evalArgs],
-    ]);
+    const r = alternate(
+      ctx,
+      [
+        '--method',
+        'fh',
+        '--sigma',
+        '0.5',
+        '--k',
+        '300',
+        '--min',
+        '20',
+        ...(gts.length ? ['--gt', gts.join(',')] : []),
+      ],
+      [
+        ['segment', ctx.photo, ...fhArgs, '--fh-graph', '8-connected', '--json', ...evalArgs],
+        ['segment', ctx.photo, ...fhArgs, '--fh-graph', '4-connected', '--json', ...evalArgs],
+      ],
+    );
     return [peerRow('opencv-fh/8conn cpu', r, 0), peerRow('opencv-fh/4conn cpu', r, 1)];
   },
 };

@@ -10,8 +10,16 @@ const median = (xs) => {
   return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
 };
 
-const args = (photo, out, extra = []) =>
-  ['segment', photo, '--method', 'meanshift', ...extra, '--json', '-o', `${out}.png`];
+const args = (photo, out, extra = []) => [
+  'segment',
+  photo,
+  '--method',
+  'meanshift',
+  ...extra,
+  '--json',
+  '-o',
+  `${out}.png`,
+];
 
 export default {
   name: 'segment-meanshift',
@@ -25,7 +33,7 @@ export default {
   peers: async ({ photo, tmpDir, reps, runCli }) => {
     const out = [];
     for (const speed of ['medium', 'none']) {
-      const n = speed === 'none' ? Math.min(reps, 3) : reps;  // the exact run is slow
+      const n = speed === 'none' ? Math.min(reps, 3) : reps; // the exact run is slow
       const times = [];
       let regions;
       for (let i = 0; i < n; ++i) {

@@ -8,8 +8,16 @@
 // machine; wall medians, region counts, BR and peak memory are in `extra`.
 import { alternate, groundTruths, peerRow } from '../peers/opencv.mjs';
 
-const slicArgs = ['--method', 'slic', '--slic-region-size', '10', '--slic-compactness', '10',
-  '--slic-iterations', '10'];
+const slicArgs = [
+  '--method',
+  'slic',
+  '--slic-region-size',
+  '10',
+  '--slic-compactness',
+  '10',
+  '--slic-iterations',
+  '10',
+];
 
 export default {
   name: 'segment-slic',
@@ -24,9 +32,21 @@ export default {
   peers: async (ctx) => {
     const gts = groundTruths(ctx.dataDir, ctx.photo);
     const evalArgs = gts.length ? ['--eval', gts.join(',')] : [];
-    const r = alternate(ctx, ['--method', 'slic', '--region', '10', '--ruler', '10', '--iters', '10',
-      ...(gts.length ? ['--gt', gts.join(',')] : [])],
-    [['segment', ctx.photo, ...slicArgs, '--json', ...evalArgs]]);
+    const r = alternate(
+      ctx,
+      [
+        '--method',
+        'slic',
+        '--region',
+        '10',
+        '--ruler',
+        '10',
+        '--iters',
+        '10',
+        ...(gts.length ? ['--gt', gts.join(',')] : []),
+      ],
+      [['segment', ctx.photo, ...slicArgs, '--json', ...evalArgs]],
+    );
     return [peerRow('opencv-slic (cpu)', r, 0)];
   },
 };

@@ -20,12 +20,18 @@ function labelsFor(photoPath) {
   mkdirSync(work, { recursive: true });
   const out = path.join(work, path.basename(photoPath).replace(/\.\w+$/, '') + '.labels.png');
   if (!existsSync(out)) {
-    let r = spawnSync(native, ['segment', photoPath, '--method', 'meanshift', '-o', out, '--json'], { encoding: 'utf8' });
+    let r = spawnSync(native, ['segment', photoPath, '--method', 'meanshift', '-o', out, '--json'], {
+      encoding: 'utf8',
+    });
     if (r.status !== 0) {
-      r = spawnSync(native, ['segment', photoPath, '--method', 'fh', '--fh-k', '55', '-o', out, '--json'], { encoding: 'utf8' });
+      r = spawnSync(native, ['segment', photoPath, '--method', 'fh', '--fh-k', '55', '-o', out, '--json'], {
+        encoding: 'utf8',
+      });
     }
     if (r.status !== 0) throw new Error(`segment ${photoPath}: ${r.stderr}`);
-    console.error(`threshold stage: ${path.basename(photoPath)} -> ${JSON.parse(r.stdout).method}, ${JSON.parse(r.stdout).regions} regions`);
+    console.error(
+      `threshold stage: ${path.basename(photoPath)} -> ${JSON.parse(r.stdout).method}, ${JSON.parse(r.stdout).regions} regions`,
+    );
   }
   return out;
 }
@@ -37,12 +43,26 @@ const stage = (name, algorithm) => ({
     { label: 'bsds_253027 1024x680', path: resized1024('bsds_253027.jpg') },
     { label: 'bsds_108005 1024x680', path: resized1024('bsds_108005.jpg') },
   ],
-  args: (photo, out) => ['threshold', photo, '--labels', labelsFor(photo), '--algorithm', algorithm,
-    '--json', '-o', out + '.png'],
+  args: (photo, out) => [
+    'threshold',
+    photo,
+    '--labels',
+    labelsFor(photo),
+    '--algorithm',
+    algorithm,
+    '--json',
+    '-o',
+    out + '.png',
+  ],
   timeMs: (json) => json.timings.graph + json.timings.anneal,
-  extra: (json) => ({ regions: json.regions, steps: json.temperatureSteps, energy: json.energy.total,
-    sweepsPerSec: Math.round(json.sweepsPerSec), visitsPerSec: Math.round(json.visitsPerSec),
-    annealMs: json.timings.anneal }),
+  extra: (json) => ({
+    regions: json.regions,
+    steps: json.temperatureSteps,
+    energy: json.energy.total,
+    sweepsPerSec: Math.round(json.sweepsPerSec),
+    visitsPerSec: Math.round(json.visitsPerSec),
+    annealMs: json.timings.anneal,
+  }),
 });
 
 export default stage('threshold-paper', 'paper');

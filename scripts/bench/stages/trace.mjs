@@ -41,8 +41,9 @@ function ensurePackages() {
   if (missing.length) {
     console.error(`trace bench: installing ${missing.join(' ')}`);
     spawnSync('apt-get', ['update', '-qq'], { stdio: 'inherit' });
-    run('apt-get', ['install', '-y', '-qq', '--no-install-recommends', ...missing],
-      { env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' } });
+    run('apt-get', ['install', '-y', '-qq', '--no-install-recommends', ...missing], {
+      env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' },
+    });
   }
 }
 
@@ -68,30 +69,46 @@ function buildPeer(root) {
 // Minimal PNG (8-bit, non-interlaced) and PBM (P4) readers for scoring.
 function readPng(file) {
   const d = readFileSync(file);
-  let pos = 8, w = 0, h = 0, ct = 0;
+  let pos = 8,
+    w = 0,
+    h = 0,
+    ct = 0;
   const idat = [];
   while (pos < d.length) {
-    const n = d.readUInt32BE(pos), type = d.toString('ascii', pos + 4, pos + 8);
+    const n = d.readUInt32BE(pos),
+      type = d.toString('ascii', pos + 4, pos + 8);
     const c = d.subarray(pos + 8, pos + 8 + n);
-    if (type === 'IHDR') { w = c.readUInt32BE(0); h = c.readUInt32BE(4); ct = c[9]; }
+    if (type === 'IHDR') {
+      w = c.readUInt32BE(0);
+      h = c.readUInt32BE(4);
+      ct = c[9];
+    }
     if (type === 'IDAT') idat.push(c);
     pos += 12 + n;
   }
   const ch = { 0: 1, 2: 3, 4: 2, 6: 4 }[ct];
   const raw = zlib.inflateSync(Buffer.concat(idat));
-  const stride = w * ch, out = Buffer.alloc(h * stride);
-  let prev = Buffer.alloc(stride), p = 0;
+  const stride = w * ch,
+    out = Buffer.alloc(h * stride);
+  let prev = Buffer.alloc(stride),
+    p = 0;
   for (let y = 0; y < h; ++y) {
-    const f = raw[p++], line = Buffer.from(raw.subarray(p, p + stride));
+    const f = raw[p++],
+      line = Buffer.from(raw.subarray(p, p + stride));
     p += stride;
     for (let i = 0; i < stride; ++i) {
-      const a = i >= ch ? line[i - ch] : 0, b = prev[i], c = i >= ch ? prev[i - ch] : 0;
+      const a = i >= ch ? line[i - ch] : 0,
+        b = prev[i],
+        c = i >= ch ? prev[i - ch] : 0;
       let v = line[i];
       if (f === 1) v += a;
       else if (f === 2) v += b;
       else if (f === 3) v += (a + b) >> 1;
       else if (f === 4) {
-        const q = a + b - c, pa = Math.abs(q - a), pb = Math.abs(q - b), pc = Math.abs(q - c);
+        const q = a + b - c,
+          pa = Math.abs(q - a),
+          pb = Math.abs(q - b),
+          pc = Math.abs(q - c);
         v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
       }
       line[i] = v & 255;
@@ -105,7 +122,10 @@ function readPng(file) {
 function readPbm(file) {
   const d = readFileSync(file);
   const m = /^P4\s+(\d+)\s+(\d+)\s/.exec(d.toString('latin1', 0, 64));
-  const w = Number(m[1]), h = Number(m[2]), off = m[0].length, rb = (w + 7) >> 3;
+  const w = Number(m[1]),
+    h = Number(m[2]),
+    off = m[0].length,
+    rb = (w + 7) >> 3;
   const bits = new Uint8Array(w * h);
   for (let y = 0; y < h; ++y)
     for (let x = 0; x < w; ++x) bits[y * w + x] = (d[off + y * rb + (x >> 3)] >> (7 - (x & 7))) & 1;
@@ -154,8 +174,14 @@ export default {
     const base = path.join(work, path.basename(pbm, '.pbm'));
     const ours = path.join(ctx.root, 'build/native/wholetone');
     // Alternate the three measurements so machine load hits them alike.
-    const lib = [], libCpu = [], potraceWall = [], oursWall = [], oursTrace = [], oursCpu = [];
-    const potraceProcCpu = [], oursProcCpu = [];
+    const lib = [],
+      libCpu = [],
+      potraceWall = [],
+      oursWall = [],
+      oursTrace = [],
+      oursCpu = [];
+    const potraceProcCpu = [],
+      oursProcCpu = [];
     let info = {};
     for (let i = 0; i < ctx.reps; ++i) {
       info = JSON.parse(run(peer, [pbm, '1']).stdout);
@@ -178,30 +204,48 @@ export default {
     const oursDis = disagreementPercent(base + '-ours.svg', bm);
     const potraceDis = disagreementPercent(base + '-potrace.svg', bm);
     const fidelity = {
-      oursSegments: oursJson.segments, potraceSegments: info.segments,
+      oursSegments: oursJson.segments,
+      potraceSegments: info.segments,
       segmentRatio: oursJson.segments / info.segments,
-      oursBytes, potraceBytes, bytesRatio: oursBytes / potraceBytes,
-      oursDisagreePct: oursDis, potraceDisagreePct: potraceDis,
+      oursBytes,
+      potraceBytes,
+      bytesRatio: oursBytes / potraceBytes,
+      oursDisagreePct: oursDis,
+      potraceDisagreePct: potraceDis,
     };
     const cpu = {
-      oursTraceCpuMs: median(oursCpu), potraceTraceCpuMs: median(libCpu),
+      oursTraceCpuMs: median(oursCpu),
+      potraceTraceCpuMs: median(libCpu),
       traceCpuRatio: median(oursCpu) / median(libCpu),
-      oursProcessCpuMs: median(oursProcCpu), potraceProcessCpuMs: median(potraceProcCpu),
+      oursProcessCpuMs: median(oursProcCpu),
+      potraceProcessCpuMs: median(potraceProcCpu),
       processCpuRatio: median(oursProcCpu) / median(potraceProcCpu),
     };
-    console.log(`  trace ${path.basename(pbm)}: CPU time trace ${cpu.oursTraceCpuMs.toFixed(2)} vs ` +
-      `potrace_trace ${cpu.potraceTraceCpuMs.toFixed(2)} ms = ${cpu.traceCpuRatio.toFixed(2)}x; ` +
-      `whole process ${cpu.oursProcessCpuMs.toFixed(0)} vs potrace -s ` +
-      `${cpu.potraceProcessCpuMs.toFixed(0)} ms = ${cpu.processCpuRatio.toFixed(2)}x`);
-    console.log(`  trace ${path.basename(pbm)}: segments ${oursJson.segments}/${info.segments} = ` +
-      `${fidelity.segmentRatio.toFixed(3)}, bytes ${oursBytes}/${potraceBytes} = ` +
-      `${fidelity.bytesRatio.toFixed(3)}, disagreement ours ${oursDis.toFixed(3)}% vs potrace ` +
-      `${potraceDis.toFixed(3)}%, potrace_trace warm ${warm.ms.toFixed(2)} ms`);
+    console.log(
+      `  trace ${path.basename(pbm)}: CPU time trace ${cpu.oursTraceCpuMs.toFixed(2)} vs ` +
+        `potrace_trace ${cpu.potraceTraceCpuMs.toFixed(2)} ms = ${cpu.traceCpuRatio.toFixed(2)}x; ` +
+        `whole process ${cpu.oursProcessCpuMs.toFixed(0)} vs potrace -s ` +
+        `${cpu.potraceProcessCpuMs.toFixed(0)} ms = ${cpu.processCpuRatio.toFixed(2)}x`,
+    );
+    console.log(
+      `  trace ${path.basename(pbm)}: segments ${oursJson.segments}/${info.segments} = ` +
+        `${fidelity.segmentRatio.toFixed(3)}, bytes ${oursBytes}/${potraceBytes} = ` +
+        `${fidelity.bytesRatio.toFixed(3)}, disagreement ours ${oursDis.toFixed(3)}% vs potrace ` +
+        `${potraceDis.toFixed(3)}%, potrace_trace warm ${warm.ms.toFixed(2)} ms`,
+    );
     return [
-      { name: 'potrace_trace', ms: median(lib), compare: median(oursTrace),
-        extra: { warmMs: warm.ms, oursTraceMs: median(oursTrace), ...cpu, ...fidelity } },
-      { name: 'potrace -s', ms: median(potraceWall), compare: median(oursWall),
-        extra: { oursWallMs: median(oursWall) } },
+      {
+        name: 'potrace_trace',
+        ms: median(lib),
+        compare: median(oursTrace),
+        extra: { warmMs: warm.ms, oursTraceMs: median(oursTrace), ...cpu, ...fidelity },
+      },
+      {
+        name: 'potrace -s',
+        ms: median(potraceWall),
+        compare: median(oursWall),
+        extra: { oursWallMs: median(oursWall) },
+      },
     ];
   },
 };
