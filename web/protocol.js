@@ -2,25 +2,44 @@
 //
 // Every request is {v: 1, id, type, ...}; a reply carries the id of the
 // request it answers. Messages without a request (progress while the
-// optimiser runs) carry id 0.
+// optimiser runs) carry id 0. web/lib/engine-client.mjs is the one client of
+// this protocol (the studio and the embedding API both use it).
+//
+// Pausing and cancelling are different things: `pause` stops the optimiser
+// after its current slice (the session keeps everything; `anneal` resumes).
+// There is no cancel request: a long single engine call (decoding,
+// segmenting, exporting, an abstraction) cannot be interrupted from inside,
+// so the client cancels by terminating the worker and starting a new one
+// (engine-client.mjs cancel()), and restores what it needs in the new one.
 //
 // Requests (page -> worker)
 //   load       {bytes: ArrayBuffer}                 decode a photo (engine limit applies)
 //   setImage   {pixels: ArrayBuffer, width, height} an RGBA photo decoded by the page
-//   setParams  {values: {name: value}}              registry parameters; energy and
-//                                                   subgraph changes apply live (reheat);
-//                                                   all-or-nothing
+//   setParams  {values: {name: value}}              registry parameters, all-or-nothing;
+//                                                   each takes effect as its registry
+//                                                   entry's `apply` says: live (the running
+//                                                   optimisation at once, with a reheat),
+//                                                   restart (a new run on the same
+//                                                   segmentation at once), picture (the
+//                                                   next frame), segment (the next
+//                                                   segment), load (the next photo),
+//                                                   abstraction (abstract requests only).
+//                                                   When segmented and a live, restart
+//                                                   or picture value is among them, the
+//                                                   optimiser runs again afterwards
+//                                                   (progress and frames follow)
 //   preset     {name}                               apply a named preset (Figure 9)
 //   segment    {}                                   segment + build the graph, then anneal
 //   anneal     {}                                   start or resume the optimiser
-//   pause      {}                                   stop after the current slice
+//   pause      {}                                   stop the optimiser after the current
+//                                                   slice; replies after a `progress`
+//                                                   with running: false
 //   restart    {seed}                               new random start with this seed
 //   fix        {x, y, value}                        pin the region under (x, y):
 //                                                   'black' | 'white' | 'free' | 'cycle'
 //   clearFixes {}
 //   view       {view}                               'result' | 'segments' | 'mean' | 'original'
 //   export     {format}                             'png' | 'svg'
-//   cancel     {}                                   stop the optimiser (same as pause)
 //   selfTest   {kind: 'trap'}                       diagnostics: a deliberate wasm trap
 //   abstract   {style, values, reference?}          region-growth abstraction (GI 2020) of
 //                                                   the current photo: style modal|rdp|
@@ -87,7 +106,6 @@
       'clearFixes',
       'view',
       'export',
-      'cancel',
       'selfTest',
       'abstract',
       'setFeatures',
@@ -121,6 +139,8 @@
       return Object.assign({ v: WholetoneProtocol.VERSION, id, type }, fields);
     },
   };
+  // A global for classic scripts, the worker and ES modules that import this
+  // file for its effect (engine-client.mjs); module.exports for node's require.
+  root.WholetoneProtocol = WholetoneProtocol;
   if (typeof module === 'object' && module.exports) module.exports = WholetoneProtocol;
-  else root.WholetoneProtocol = WholetoneProtocol;
 })(typeof self !== 'undefined' ? self : globalThis);

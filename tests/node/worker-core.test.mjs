@@ -67,18 +67,95 @@ test('pause stops the loop and a fix made mid-run holds', async () => {
   assert.deepEqual(h.last('fixed').fixes, []);
 });
 
-test('cancel stops a run mid-way; anneal resumes it to the end', async () => {
+test('pause stops a run mid-way with a progress that says so; anneal resumes it to the end', async () => {
   const h = await segmented();
   h.runSlices(1);
-  h.req('cancel', {});
-  assert.equal(h.last('ok').type, 'ok');
+  h.req('pause', {});
+  assert.equal(h.out.at(-1).type, 'ok', 'the reply comes after the progress');
   assert.equal(h.core.isRunning(), false);
   const p = h.last('progress');
   assert.equal(p.running, false);
-  assert.equal(p.done, false, 'cancelled before convergence');
+  assert.equal(p.done, false, 'paused before convergence');
   h.req('anneal', {});
   h.runSlices();
   assert.equal(h.last('progress').done, true);
+});
+
+test('cancel is not a request: cancelling is the client replacing the worker', () => {
+  assert.equal(Protocol.requests.includes('cancel'), false);
+  assert.throws(() => Protocol.request('cancel', 1, {}), /unknown request type 'cancel'/);
+  const { core, out } = harness();
+  core.handle({ v: 1, id: 7, type: 'cancel' });
+  assert.equal(out[0].type, 'error');
+  assert.equal(out[0].id, 7);
+  assert.match(out[0].message, /unknown request type 'cancel'/);
+});
+
+// Every parameter the studio sends at once (registry apply live, restart or
+// picture) changes a segmented session without a new segmentation: the
+// optimiser runs again and a new frame follows; segment parameters wait.
+test('setParams by apply: live/restart/picture run again on the same segmentation, segment ones wait', async () => {
+  const specs = M.paramSpecs().params;
+  const probe = (s) => {
+    if (s.type === 'enum') return (s.default + 1) % s.choices.length;
+    if (s.type === 'bool') return 1 - s.default;
+    const up = s.default + 3 * s.step;
+    return up <= s.max ? up : s.default - 3 * s.step;
+  };
+  const h = await segmented();
+  h.runSlices();
+  const regions = h.core.session.numRegions();
+  for (const s of specs.filter((p) => ['live', 'restart', 'picture'].includes(p.apply))) {
+    const n = h.out.length;
+    h.req('setParams', { values: { [s.name]: probe(s) } });
+    assert.equal(h.out[n].type, 'ok', `${s.name}: ${h.out[n].message}`);
+    h.runSlices();
+    const after = h.out.slice(n);
+    assert.ok(
+      after.some((m) => m.type === 'progress' && m.done),
+      `${s.name}: the run ends again`,
+    );
+    assert.ok(
+      after.some((m) => m.type === 'frame' && m.id === 0),
+      `${s.name}: a new frame`,
+    );
+    assert.equal(after.filter((m) => m.type === 'segmented').length, 0, `${s.name}: no new segmentation`);
+    h.req('setParams', { values: { [s.name]: s.default } });
+    h.runSlices();
+  }
+  assert.equal(h.core.session.numRegions(), regions);
+  // Segment and load parameters are kept for the next segment or photo: the
+  // graph stays and the optimiser does not run.
+  const n = h.out.length;
+  h.req('setParams', { values: { 'slic-region-size': 12, 'max-pixels': 1e6 } });
+  h.runSlices();
+  assert.deepEqual(
+    h.out.slice(n).map((m) => m.type),
+    ['ok'],
+  );
+  assert.equal(h.core.session.numRegions(), regions);
+  h.req('segment', {});
+  assert.ok(h.last('segmented').regions < regions, 'larger regions at the next segment');
+});
+
+// What <wholetone-image> relies on: sending the seed (a restart parameter)
+// with changed live values gives exactly the picture of a new segmentation
+// with those values, whatever ran before.
+test('restart parameters start a fresh run: the same picture as a new segmentation', async () => {
+  const values = { 'w-area': 1, 'target-area': 0.8, cooling: 0.95 };
+  const a = await segmented();
+  a.runSlices(3); // mid-run
+  a.req('setParams', { values: { 'w-alike': 3 } }); // a live change the next one replaces
+  a.runSlices(2);
+  a.req('setParams', { values: { ...values, 'w-alike': 1, seed: 1 } });
+  a.runSlices();
+  const b = harness();
+  b.req('load', { bytes: bytes('small.png') });
+  b.req('setParams', { values: { method: 'slic', 'slic-region-size': 6, ...values } });
+  b.req('segment', {});
+  b.runSlices();
+  assert.deepEqual(new Uint8Array(a.last('frame').pixels), new Uint8Array(b.last('frame').pixels));
+  assert.equal(a.last('progress').steps, b.last('progress').steps);
 });
 
 test('a live weight change mid-run changes the result', async () => {

@@ -1,8 +1,9 @@
 // wholetone.mjs - the embedding API: the engine in its own Web Worker, behind
-// promise methods. It speaks the studio's worker protocol (web/protocol.js,
-// version 1) to the unchanged worker (web/worker/worker.js), which it finds
-// next to this file (../worker/worker.js relative to import.meta.url), so the
-// package works from any folder it is served from (same origin as the page).
+// promise methods. It talks to the worker (web/worker/worker.js, protocol in
+// web/protocol.js) through engine-client.mjs, the same client the studio
+// uses, which finds the worker next to this file (../worker/worker.js
+// relative to import.meta.url), so the package works from any folder it is
+// served from (same origin as the page).
 //
 //   import { createWholetone } from './lib/wholetone.mjs';
 //   const wt = createWholetone();
@@ -20,10 +21,7 @@
 // paused). After terminate(), or if the engine crashes (a wasm trap: the
 // worker reports a fatal error), every call rejects and `alive` is false;
 // create a new instance to go on.
-import '../protocol.js'; // a classic script: defines globalThis.WholetoneProtocol
-
-const P = globalThis.WholetoneProtocol;
-const defaultWorkerUrl = new URL('../worker/worker.js', import.meta.url);
+import { createEngineClient } from './engine-client.mjs';
 
 function abortError(signal) {
   const reason = signal && signal.reason;
@@ -97,90 +95,36 @@ function draw(target, frame) {
 //   options.onCrash    called with an Error when the engine dies by itself
 //                      (a wasm trap, a failed start), not after terminate()
 export function createWholetone(options = {}) {
-  const worker = new Worker(options.workerUrl || defaultWorkerUrl);
-  const pending = new Map(); // id -> {resolve, reject}
-  const progressListeners = new Set();
-  let nextId = 1;
-  let dead = null; // an Error once terminated or crashed
-  let isReady = false;
-  let resolveReady, rejectReady;
-  const ready = new Promise((res, rej) => {
-    resolveReady = res;
-    rejectReady = rej;
+  const progressListeners = new Set(); // the optimise() calls waiting for convergence
+  const failListeners = (err) => {
+    for (const l of [...progressListeners]) l.fail(err);
+  };
+  const client = createEngineClient({
+    workerUrl: options.workerUrl,
+    createWorker: options.createWorker, // tests only: a Worker stand-in
+    respawn: false, // a crash finishes this instance: create a new one to go on
+    onProgress: (p) => {
+      for (const l of [...progressListeners]) l.progress(p);
+    },
+    onFrame: (frame) => {
+      if (options.onFrame) options.onFrame(frame);
+    },
+    // The optimiser stopped on an error (the instance stays usable): optimise() rejects.
+    onError: failListeners,
+    onCrash: (err) => {
+      failListeners(err);
+      if (options.onCrash) setTimeout(() => options.onCrash(err));
+    },
   });
-  ready.catch(() => {}); // a rejection is reported by each call instead
-
-  function die(err, crashed = true) {
-    if (dead) return;
-    dead = err;
-    rejectReady(err);
-    for (const p of pending.values()) p.reject(err);
-    pending.clear();
-    for (const l of progressListeners) l.fail(err);
-    progressListeners.clear();
-    worker.terminate();
-    if (crashed && options.onCrash) setTimeout(() => options.onCrash(err));
-  }
-  worker.onmessage = (e) => {
-    const msg = e.data;
-    if (!msg || msg.v !== P.VERSION)
-      return die(new Error(`the worker speaks protocol ${msg && msg.v}, not ${P.VERSION}`));
-    if (msg.type === 'ready') {
-      isReady = true;
-      return resolveReady({ version: msg.version, params: msg.params.params, presets: msg.params.presets });
-    }
-    if (msg.type === 'progress') {
-      for (const l of [...progressListeners]) l.progress(msg);
-      return;
-    }
-    if (msg.id === 0 && msg.type === 'frame') {
-      if (options.onFrame) options.onFrame(msg);
-      return;
-    }
-    if (msg.id === 0 && msg.type === 'error' && !msg.fatal) {
-      // Before 'ready': the engine could not load. After: the optimiser
-      // stopped on an error (the instance stays usable); optimise() rejects.
-      if (!isReady) return die(new Error(msg.message));
-      const err = new Error(msg.message);
-      for (const l of [...progressListeners]) l.fail(err);
-      return;
-    }
-    const p = pending.get(msg.id);
-    if (p) pending.delete(msg.id);
-    if (msg.type === 'error' && msg.fatal) {
-      // The engine trapped: its wasm instance is unusable, so this instance is
-      // finished (create a new one to go on).
-      const err = new Error(`the engine crashed (${msg.message})`);
-      if (p) p.reject(err);
-      return die(err);
-    }
-    if (!p) return;
-    if (msg.type === 'error') p.reject(new Error(msg.message));
-    else p.resolve(msg);
-  };
-  worker.onerror = (e) => {
-    e.preventDefault();
-    die(new Error(`the engine stopped (${e.message || 'the worker failed to start'})`));
-  };
-  worker.onmessageerror = () => die(new Error('the engine sent a message that cannot be read'));
-
-  async function call(type, fields, transfer) {
-    if (dead) throw dead;
-    await ready;
-    if (dead) throw dead;
-    const id = nextId++;
-    return new Promise((resolve, reject) => {
-      pending.set(id, { resolve, reject });
-      worker.postMessage(P.request(type, id, fields), transfer || []);
-    });
-  }
+  const ready = client.ready;
+  const call = client.call;
 
   const api = {
     ready,
     // Decodes a photo (or takes decoded RGBA). Resolves {width, height}; a
     // failure keeps the previous photo.
     async load(source) {
-      if (dead) throw dead;
+      if (client.failure) throw client.failure;
       const s = await readSource(source);
       const r = s.bytes
         ? await call('load', { bytes: s.bytes }, [s.bytes])
@@ -188,9 +132,12 @@ export function createWholetone(options = {}) {
       return { width: r.width, height: r.height };
     },
     // Registry parameters {name: value} (numbers, or strings as on the CLI,
-    // e.g. {method: 'slic'}); validated together, all or nothing. Energy and
-    // optimiser parameters apply live to a segmented photo (the run reheats);
-    // segmentation parameters take effect at the next segment().
+    // e.g. {method: 'slic'}); validated together, all or nothing. Each takes
+    // effect as its registry entry's `apply` says ((await wt.ready).params):
+    // 'live' ones change a running optimisation at once (it reheats),
+    // 'restart' ones start a new run on the same segmentation, 'picture' ones
+    // change only the finished picture, 'segment' ones wait for the next
+    // segment(), 'load' ones for the next load().
     async setParams(values) {
       await call('setParams', { values: values || {} });
     },
@@ -211,7 +158,7 @@ export function createWholetone(options = {}) {
     // onProgress(progress) is called about every 90 ms. Parameter changes and
     // fixes made meanwhile reheat the same run, which then converges again.
     optimise({ onProgress, signal } = {}) {
-      if (dead) return Promise.reject(dead);
+      if (client.failure) return Promise.reject(client.failure);
       if (signal && signal.aborted) return Promise.reject(abortError(signal));
       return new Promise((resolve, reject) => {
         let started = false; // progress before the 'anneal' reply is from an older run
@@ -295,11 +242,12 @@ export function createWholetone(options = {}) {
     },
     // False once terminated or crashed (every call then rejects).
     get alive() {
-      return !dead;
+      return client.alive;
     },
     // Stops the worker; pending and later calls reject.
     terminate() {
-      die(new Error('this wholetone instance was terminated'), false);
+      client.terminate('this wholetone instance was terminated');
+      failListeners(client.failure);
     },
     // Diagnostics: makes the engine trap, as a crash inside wasm would (the
     // instance dies; tests use it to exercise recovery).

@@ -7,9 +7,15 @@
 //   env.schedule(fn)     runs fn after pending messages (setTimeout 0 in the worker)
 //   env.lanes            optional: {count, run(request, onProgress) -> Promise<lane
 //                        result>}, the region-growth lanes of an abstraction grown
-//                        in parallel (worker.js: one lane worker per core, running
-//                        createLaneCore below); request = {pixels: ArrayBuffer,
-//                        width, height, style, values, lane, lanes}
+//                        in parallel (worker.js: createLanePool below, one lane
+//                        worker per core, each running createLaneCore);
+//                        request = {pixels: ArrayBuffer, width, height, style,
+//                        values, lane, lanes}
+//
+// createLanePool(startWorker, count) -> env.lanes: lane workers started on
+// first use by startWorker() (a Worker running lane-worker.js), one per lane,
+// reused, and replaced after a failure; they end with the worker that owns
+// them (cancelling replaces it).
 //
 // createLaneCore(Module, post) -> {handle(msg)}: a lane worker's logic. Request
 // {id, pixels, width, height, style, values, lane, lanes}; replies {id, type:
@@ -31,6 +37,12 @@
     const sliceMs = (env && env.sliceMs) || 10;
     const frameMs = (env && env.frameMs) || 90;
     const session = new Module.Session();
+    // How each parameter takes effect (the registry's `apply`): after a
+    // setParams with a live, restart or picture one, the optimiser runs again
+    // (a reheat, a fresh run, or just the new picture in the next frame).
+    const applyOf = new Map(Module.paramSpecs().params.map((p) => [p.name, p.apply]));
+    const rerunsOptimiser = (values) =>
+      Object.keys(values).some((name) => ['live', 'restart', 'picture'].includes(applyOf.get(name)));
     let running = false;
     let loopQueued = false;
     let budget = 200; // region visits per slice, adapted
@@ -118,9 +130,11 @@
         sendFrameOriginal(msg.id, 'loaded');
       },
       setParams(msg) {
-        session.setParams(msg.values || {}); // validated together, all or nothing
+        const values = msg.values || {};
+        session.setParams(values); // validated together, all or nothing
         send('ok', msg.id);
-        if (session.isSegmented()) start(); // live changes reheat a finished run
+        // Segment and load parameters wait for the next segment or photo.
+        if (session.isSegmented() && rerunsOptimiser(values)) start();
       },
       preset(msg) {
         session.applyPreset(String(msg.name));
@@ -139,11 +153,6 @@
         send('ok', msg.id);
       },
       pause(msg) {
-        running = false;
-        sendProgress(session.progress());
-        send('ok', msg.id);
-      },
-      cancel(msg) {
         running = false;
         sendProgress(session.progress());
         send('ok', msg.id);
@@ -429,9 +438,62 @@
     };
   }
 
-  if (typeof module === 'object' && module.exports) module.exports = { createWorkerCore, createLaneCore };
+  // Region-growth lanes in lane workers (see the top of this file).
+  function createLanePool(startWorker, count) {
+    const laneWorkers = [];
+    let laneSeq = 0;
+    const laneFailure = (message) => Object.assign(new Error(message), { laneWorkerFailed: true });
+    return {
+      count,
+      run(request, onProgress) {
+        const id = ++laneSeq;
+        let w;
+        try {
+          w = laneWorkers[request.lane] || (laneWorkers[request.lane] = startWorker());
+        } catch (e) {
+          return Promise.reject(laneFailure('a region-growth lane worker could not start: ' + e.message));
+        }
+        const drop = () => {
+          // a broken lane worker is replaced next time
+          w.terminate();
+          if (laneWorkers[request.lane] === w) laneWorkers[request.lane] = undefined;
+        };
+        return new Promise((resolve, reject) => {
+          const onMessage = (e) => {
+            const m = e.data;
+            if (!m || m.id !== id) return;
+            if (m.type === 'progress') {
+              onProgress(m.done, m.total);
+              return;
+            }
+            w.removeEventListener('message', onMessage);
+            w.removeEventListener('error', onError);
+            if (m.type === 'lane') return resolve(m.result);
+            if (m.fatal) {
+              drop();
+              return reject(laneFailure(m.message));
+            }
+            reject(new Error(m.message));
+          };
+          const onError = (e) => {
+            w.removeEventListener('message', onMessage);
+            w.removeEventListener('error', onError);
+            drop();
+            reject(laneFailure('a region-growth lane worker failed: ' + (e.message || 'unknown error')));
+          };
+          w.addEventListener('message', onMessage);
+          w.addEventListener('error', onError);
+          w.postMessage(Object.assign({ id }, request), [request.pixels]);
+        });
+      },
+    };
+  }
+
+  if (typeof module === 'object' && module.exports)
+    module.exports = { createWorkerCore, createLaneCore, createLanePool };
   else {
     root.createWorkerCore = createWorkerCore;
     root.createLaneCore = createLaneCore;
+    root.createLanePool = createLanePool;
   }
 })(typeof self !== 'undefined' ? self : globalThis);

@@ -1,0 +1,198 @@
+// engine-client.mjs - the one client of the engine's worker, used by the
+// studio (web/app/main.js) and the embedding API (web/lib/wholetone.mjs).
+// It owns the worker and protocol version 1 (web/protocol.js): request ids
+// and their pending promises, the events the worker sends by itself
+// (progress, frames, abstraction progress), cancelling (terminate the worker
+// and start a new one) and crashes (a fatal error, a worker error, a failed
+// start), after which it either starts a new worker (respawn: true, the
+// studio, which then restores its state in onReady) or is finished
+// (respawn: false, the embedding API: every call rejects from then on).
+//
+//   const client = createEngineClient({
+//     workerUrl,          // web/worker/worker.js (default: next to this file)
+//     respawn: false,     // after a crash: start a new worker (true) or die (false)
+//     onReady(info, restart),  // each worker is up: info {version, params, presets}
+//                              // (params: the registry, paramSpecs().params);
+//                              // restart: null for the first worker, else
+//                              // {reason: 'cancel' | 'crash', error}
+//     onProgress(p),      // the optimiser's progress (protocol `progress`)
+//     onFrame(frame),     // a picture the optimiser pushed (`frame`, id 0)
+//     onAbstractProgress(e),  // {request, done, total} while `abstract` runs
+//     onError(err),       // the optimiser stopped on an error (id 0, not fatal);
+//                         // the engine stays usable
+//     onCrash(err),       // the engine died by itself (not after terminate())
+//     createWorker(url),  // for tests: returns a Worker-like object
+//   });
+//   client.ready          // a promise of the first worker's info; rejects if it
+//                         // cannot start
+//   client.call(type, fields, transfer)  // a request; resolves with its reply,
+//                         // rejects with an Error carrying the engine's message
+//   client.cancel()       // terminates the worker now (pending calls reject with
+//                         // a CancelledError) and starts a new one
+//   client.terminate(message)  // finished for good; pending and later calls reject
+//   client.inFlight()     // the types of the requests waiting for a reply
+//   client.alive          // false once terminated, or crashed without respawn
+//   client.failure        // then the Error every call rejects with (else null)
+//
+// A worker that fails before it is ready (the engine cannot load) is never
+// respawned: that would fail the same way forever; the client is finished.
+import '../protocol.js'; // a classic script: defines globalThis.WholetoneProtocol
+
+const defaultWorkerUrl = new URL('../worker/worker.js', import.meta.url);
+
+// The rejection of calls that were in flight when cancel() replaced the worker.
+export class CancelledError extends Error {
+  constructor(message = 'cancelled') {
+    super(message);
+    this.name = 'CancelledError';
+    this.cancelled = true;
+  }
+}
+export const isCancelled = (err) => Boolean(err && err.cancelled === true);
+
+export function createEngineClient(options = {}) {
+  const P = options.protocol || globalThis.WholetoneProtocol;
+  if (!P) throw new Error('web/protocol.js is not loaded');
+  const workerUrl = options.workerUrl || defaultWorkerUrl;
+  const createWorker = options.createWorker || ((url) => new Worker(url));
+  const notify = (name, ...args) => {
+    const fn = options[name];
+    if (fn) fn(...args);
+  };
+
+  let worker = null; // the current worker
+  let workerReady = false; // it sent `ready`
+  let restart = null; // why the current worker was started (null: the first)
+  let pending = new Map(); // id -> {type, resolve, reject}
+  let nextId = 1;
+  let dead = null; // an Error once finished
+  let resolveReady, rejectReady;
+  const ready = new Promise((resolve, reject) => {
+    resolveReady = resolve;
+    rejectReady = reject;
+  });
+  ready.catch(() => {}); // each call reports the failure too
+
+  function start(why) {
+    restart = why;
+    workerReady = false;
+    const w = createWorker(workerUrl);
+    worker = w;
+    // Messages and errors of a worker that was replaced are ignored.
+    w.onmessage = (e) => {
+      if (w === worker) onMessage(e.data);
+    };
+    w.onerror = (e) => {
+      if (e && e.preventDefault) e.preventDefault();
+      if (w === worker) crash(new Error(`the engine stopped (${(e && e.message) || 'the worker failed'})`));
+    };
+    w.onmessageerror = () => {
+      if (w === worker) crash(new Error('the engine sent a message that cannot be read'));
+    };
+  }
+
+  // Ends the current worker and rejects every pending call with err.
+  function stopWorker(err) {
+    if (worker) worker.terminate();
+    worker = null;
+    const calls = pending;
+    pending = new Map();
+    for (const p of calls.values()) p.reject(err);
+  }
+
+  function crash(err) {
+    if (dead) return;
+    const wasReady = workerReady;
+    stopWorker(err);
+    if (options.respawn && wasReady) {
+      notify('onCrash', err);
+      start({ reason: 'crash', error: err });
+      return;
+    }
+    dead = err;
+    rejectReady(err);
+    notify('onCrash', err);
+  }
+
+  function onMessage(msg) {
+    if (!msg || msg.v !== P.VERSION) {
+      return crash(new Error(`the worker speaks protocol ${msg && msg.v}, not ${P.VERSION}`));
+    }
+    if (msg.type === 'ready') {
+      workerReady = true;
+      const info = { version: msg.version, params: msg.params.params, presets: msg.params.presets };
+      if (!restart) resolveReady(info);
+      return notify('onReady', info, restart);
+    }
+    if (msg.type === 'error' && msg.fatal) {
+      // The engine trapped: its wasm instance is unusable.
+      return crash(new Error(`the engine crashed (${msg.message})`));
+    }
+    if (msg.id === 0) {
+      if (msg.type === 'progress') return notify('onProgress', msg);
+      if (msg.type === 'frame') return notify('onFrame', msg);
+      if (msg.type === 'abstractProgress') return notify('onAbstractProgress', msg);
+      if (msg.type === 'error') {
+        // Before `ready`: the engine could not load. After: the optimiser
+        // stopped on an error and the engine stays usable.
+        if (!workerReady) return crash(new Error(msg.message));
+        return notify('onError', new Error(msg.message));
+      }
+      return;
+    }
+    const p = pending.get(msg.id);
+    if (!p) return;
+    pending.delete(msg.id);
+    if (msg.type === 'error') p.reject(new Error(msg.message));
+    else p.resolve(msg);
+  }
+
+  // Requests go to the worker at once: it keeps them until its engine is up.
+  function call(type, fields, transfer) {
+    if (dead) return Promise.reject(dead);
+    let request;
+    try {
+      request = P.request(type, nextId++, fields);
+    } catch (err) {
+      return Promise.reject(err);
+    }
+    return new Promise((resolve, reject) => {
+      pending.set(request.id, { type, resolve, reject });
+      try {
+        worker.postMessage(request, transfer || []);
+      } catch (err) {
+        // e.g. a value that cannot be cloned, or a buffer transferred twice
+        pending.delete(request.id);
+        reject(err);
+      }
+    });
+  }
+
+  function cancel() {
+    if (dead) return;
+    stopWorker(new CancelledError());
+    start({ reason: 'cancel', error: null });
+  }
+
+  function terminate(message = 'the engine was terminated') {
+    if (dead) return;
+    dead = new Error(message);
+    stopWorker(dead);
+    rejectReady(dead);
+  }
+
+  start(null);
+  return {
+    ready,
+    call,
+    cancel,
+    terminate,
+    inFlight: () => [...pending.values()].map((p) => p.type),
+    get alive() {
+      return !dead;
+    },
+    get failure() {
+      return dead;
+    },
+  };
+}
