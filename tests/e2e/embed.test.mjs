@@ -47,7 +47,12 @@ const change = (page, id, attrs) =>
         const on = (e) => {
           el.removeEventListener('wholetone-done', on);
           el.removeEventListener('wholetone-error', on);
-          resolve({ type: e.type, message: e.detail.message, regions: e.detail.regions });
+          resolve({
+            type: e.type,
+            message: e.detail.message,
+            regions: e.detail.regions,
+            segmented: e.detail.segmented,
+          });
         };
         el.addEventListener('wholetone-done', on);
         el.addEventListener('wholetone-error', on);
@@ -78,11 +83,23 @@ test('embed example: changing attributes re-renders', async (t) => {
   await waitDone(page, '#cat');
   const before = await assertBw(page, '#cat canvas');
 
-  // A live parameter: much more black.
+  // A live parameter: much more black, on the same segmentation (a fresh run
+  // from the seed, so going back gives the first picture exactly).
   let r = await change(page, 'cat', { 'target-area': '0.9' });
   assert.equal(r.type, 'wholetone-done');
+  assert.equal(r.segmented, false, 'a live change does not re-segment');
   const dark = await assertBw(page, '#cat canvas');
   assert.ok(dark.black > before.black + 10000, `more black: ${before.black} -> ${dark.black}`);
+  r = await change(page, 'cat', { 'target-area': '0.4' });
+  assert.equal(r.segmented, false);
+  assert.deepEqual(await canvasStats(page, '#cat canvas'), before);
+  // A picture parameter redraws; a segment parameter re-segments.
+  r = await change(page, 'cat', { open: '2' });
+  assert.equal(r.segmented, false);
+  assert.notDeepEqual(await canvasStats(page, '#cat canvas'), before);
+  r = await change(page, 'cat', { open: null, hs: '12' });
+  assert.equal(r.type, 'wholetone-done');
+  assert.equal(r.segmented, true, 'a segmentation parameter re-segments');
 
   // Another photo and segmenter at once (changes in one task make one render).
   r = await change(page, 'cat', { src: 'samples/coffee.png', method: 'slic', 'slic-region-size': '20' });

@@ -1,15 +1,19 @@
 // The studio's DOM-free modules: the feature map encoding (features.js), the
-// undo history (history.js) and the stored-photo validation (photo-store.js).
+// undo history (history.js), the stored-photo validation (photo-store.js) and
+// what the studio reads from the parameter registry (registry.js), with the
+// engine's real registry.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { root } from './support.mjs';
+import { root, loadModule } from './support.mjs';
 
 const load = (f) => import(pathToFileURL(path.join(root, 'web/app', f)).href);
 const { encodeRle, decodeRle, checkRle } = await load('features.js');
 const { createHistory } = await load('history.js');
 const { checkPhotoRecord } = await load('photo-store.js');
+const registry = await load('registry.js');
+const { parseSettings } = await load('settings.js');
 
 test('feature maps: run-length encoding round-trips and is compact', () => {
   const w = 50,
@@ -110,4 +114,69 @@ test('stored photo records are validated', () => {
     /do not match its size/,
   );
   assert.throws(() => checkPhotoRecord({ kind: 'nope', name: 'c' }), /unknown kind 'nope'/);
+});
+
+test('registry: every parameter says how it applies, and the studio knows what to do with each', async () => {
+  const M = await loadModule();
+  const { params, presets } = M.paramSpecs();
+  const applies = new Set(params.map((p) => p.apply));
+  assert.deepEqual([...applies].sort(), ['abstraction', 'live', 'load', 'picture', 'restart', 'segment']);
+  for (const p of params) {
+    assert.ok(Array.isArray(p.methods) && Array.isArray(p.styles), p.name);
+    const does = [
+      registry.sendsAtOnce(p),
+      registry.resegments(p),
+      registry.nextPhoto(p),
+      p.apply === 'abstraction',
+    ];
+    assert.equal(does.filter(Boolean).length, 1, `${p.name}: exactly one behaviour`);
+    if (p.apply !== 'abstraction') assert.ok(registry.APPLY_NOTES[p.apply].text, `${p.name}: a note`);
+  }
+  const names = (f) => params.filter(f).map((p) => p.name);
+  // The drift issue 14 names: the whole optimiser group is not one kind.
+  assert.ok(names(registry.sendsAtOnce).includes('cooling'));
+  assert.deepEqual(names((p) => p.apply === 'restart').sort(), ['algorithm', 'initial-temperature', 'seed']);
+  // Segmenters' own parameters show only for their segmenter (slico shares slic's).
+  const slic = params.find((p) => p.name === 'slic-region-size');
+  assert.ok(registry.belongsToMethod(slic, 'slico') && !registry.belongsToMethod(slic, 'fh'));
+  assert.ok(
+    registry.belongsToMethod(
+      params.find((p) => p.name === 'w-col'),
+      'fh',
+    ),
+  );
+  // The abstraction mode: the parameters its styles read, not the native thread count.
+  const abstraction = names(registry.isAbstractionParam);
+  assert.ok(
+    abstraction.includes('style') && abstraction.includes('rdp-epsilon') && abstraction.includes('hops'),
+  );
+  assert.ok(!abstraction.includes('growth-threads') && !abstraction.includes('w-col'));
+  // Reset to defaults covers the optimiser, energy and picture parameters only.
+  const reset = names(registry.resetByDefaults);
+  for (const n of ['w-col', 'subgraph', 'seed', 'cooling', 'open', 'turdsize'])
+    assert.ok(reset.includes(n), n);
+  for (const n of ['method', 'hs', 'max-pixels', 'max-regions', 'style']) assert.ok(!reset.includes(n), n);
+  // Presets list every value they set: the energy and post-processing parameters.
+  for (const preset of presets) {
+    for (const p of params.filter((q) => q.group === 'energy' || q.group === 'post'))
+      assert.ok(p.name in preset.values, `${preset.name} sets ${p.name}`);
+  }
+  const method = params.find((p) => p.name === 'method');
+  assert.equal(registry.defaultValue(method), 'meanshift');
+  assert.equal(registry.enumText(method, 2), 'slic');
+  // Settings files: abstraction values are those the styles read.
+  const text = (abstract) =>
+    JSON.stringify({ format: 'wholetone-settings', version: 1, values: {}, abstract });
+  assert.equal(
+    parseSettings(text({ values: { 'rdp-epsilon': 5 } }), { params }).abstract.values['rdp-epsilon'],
+    5,
+  );
+  assert.throws(
+    () => parseSettings(text({ values: { 'w-col': 1 } }), { params }),
+    /unknown abstraction parameter 'w-col'/,
+  );
+  assert.throws(
+    () => parseSettings(text({ values: { 'growth-threads': 2 } }), { params }),
+    /unknown abstraction/,
+  );
 });

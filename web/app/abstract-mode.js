@@ -3,25 +3,18 @@
 // abstract/abstraction.h abstractImage). The mode switch picks artistic
 // thresholding or region abstraction; in abstraction mode the style
 // (modal | rdp | fourier | bw | palette) and its parameters come from the
-// registry group "regiongrowth" (sliders generated like every other
-// control), the palette style takes an uploaded reference image, and the
+// registry: the parameters the styles read (`styles`; sliders generated like
+// every other control, each shown while a style that reads it is chosen),
+// the palette style takes an uploaded reference image, and the
 // result is shown in the result view and exported as PNG (and SVG for rdp /
 // fourier). The engine runs in the worker (protocol request `abstract`); one
 // run is a single wasm call that cannot be interrupted, so Cancel replaces
 // the worker (main.js's crash-recovery respawn restores photo, parameters,
 // segmentation and fixes) and the previous result stays on screen.
 import { createControl } from './controls.js';
+import { defaultValue, isAbstractionParam } from './registry.js';
 
 const STORE_KEY = 'wholetone-abstract';
-// Which registry parameters matter for which style; the rest of the group
-// (seeds and growth) applies to all styles.
-const STYLE_PARAMS = {
-  'rdp-epsilon': ['rdp'],
-  'fourier-coefficients': ['fourier'],
-  'background-sigma': ['rdp', 'fourier'],
-  'bw-level': ['bw'],
-  'palette-k': ['palette'],
-};
 
 export function initAbstractMode(app) {
   const $ = (id) => document.getElementById(id);
@@ -50,16 +43,12 @@ export function initAbstractMode(app) {
 
   // ---- controls from the registry -----------------------------------------
   function build(specs) {
-    const group = specs.params.filter((s) => s.group === 'regiongrowth');
-    const styleSpec = group.find((s) => s.name === 'style');
+    const own = specs.params.filter(isAbstractionParam);
+    const styleSpec = own.find((s) => s.name === 'style');
     const host = $('abstract-params');
-    for (const spec of [styleSpec, ...group.filter((s) => s !== styleSpec)]) {
-      const c = createControl(spec, onChange);
-      // The segmenter's "regiongrowth" controls use the same names: give these their own ids.
-      for (const el of c.element.querySelectorAll('[id]')) el.id = `abs-${el.id}`;
-      for (const el of c.element.querySelectorAll('label[for]')) el.htmlFor = `abs-${el.htmlFor}`;
-      for (const el of c.element.querySelectorAll('[aria-describedby]'))
-        el.setAttribute('aria-describedby', `abs-${el.getAttribute('aria-describedby')}`);
+    for (const spec of [styleSpec, ...own.filter((s) => s !== styleSpec)]) {
+      // The segmenter's "regiongrowth" controls use the same names: these get ids of their own.
+      const c = createControl(spec, onChange, { idPrefix: 'abs-' });
       if (spec.name in values) c.set(values[spec.name]);
       if (spec.name === 'palette-k') $('abstract-palette').prepend(c.element);
       else host.append(c.element);
@@ -70,10 +59,7 @@ export function initAbstractMode(app) {
   const style = () => controls.get('style').get();
   function showStyleParams() {
     const s = style();
-    for (const [name, c] of controls) {
-      const only = STYLE_PARAMS[name];
-      if (only) c.element.hidden = !only.includes(s);
-    }
+    for (const [, c] of controls) c.element.hidden = !c.spec.styles.includes(s);
     $('abstract-palette').hidden = s !== 'palette';
     updateExport();
   }
@@ -81,7 +67,7 @@ export function initAbstractMode(app) {
     if (name === 'style') showStyleParams();
     if (!committed) return;
     const spec = controls.get(name).spec;
-    const def = spec.type === 'enum' ? spec.choices[spec.default] : spec.default;
+    const def = defaultValue(spec);
     const previous = name in values ? values[name] : def;
     if (value === def) delete values[name];
     else values[name] = value;
@@ -147,7 +133,7 @@ export function initAbstractMode(app) {
       // The engine refused (all or nothing): the control goes back, the result stays.
       if (change && change.name && controls.has(change.name)) {
         const spec = controls.get(change.name).spec;
-        const def = spec.type === 'enum' ? spec.choices[spec.default] : spec.default;
+        const def = defaultValue(spec);
         if (change.previous === def) delete values[change.name];
         else values[change.name] = change.previous;
         controls.get(change.name).set(change.previous);

@@ -1,17 +1,37 @@
 // controls.js - builds form controls from the engine's parameter registry
 // (paramSpecs()), so the page's sliders, ranges, defaults and labels are
 // exactly the CLI's flags.
+//
+// createControl(spec, onChange, options) -> {element, get, set, spec}
+//   onChange(name, value, committed)  committed: false while a slider moves
+//   options.note  optional {text, title}: how a change takes effect, shown
+//                 next to the label (e.g. "applies live"; registry.js)
+//   options.idPrefix  prefixes the element ids (two controls of one parameter)
 const WIDE = 2500; // more slider positions than this: a number box only
 
-export function createControl(spec, onChange) {
+export function createControl(spec, onChange, options = {}) {
   const wrap = document.createElement('div');
   wrap.className = 'param';
   wrap.dataset.param = spec.name;
-  const id = `p-${spec.name}`;
+  const id = `${options.idPrefix || ''}p-${spec.name}`;
+  const describedBy = [`${id}-help`];
+  const head = document.createElement('div');
+  head.className = 'head';
   const label = document.createElement('label');
   label.htmlFor = id;
   label.textContent = spec.label;
-  wrap.append(label);
+  head.append(label);
+  if (options.note) {
+    const note = document.createElement('span');
+    note.className = 'apply';
+    note.id = `${id}-apply`;
+    describedBy.push(note.id);
+    note.dataset.apply = spec.apply;
+    note.textContent = options.note.text;
+    note.title = options.note.title;
+    head.append(note);
+  }
+  wrap.append(head);
   const row = document.createElement('div');
   row.className = 'row';
   let get, set;
@@ -50,7 +70,6 @@ export function createControl(spec, onChange) {
       range.max = spec.max;
       range.step = spec.step;
       range.id = id;
-      range.setAttribute('aria-describedby', `${id}-help`);
       num.setAttribute('aria-label', `${spec.label} (number)`);
       range.addEventListener('input', () => {
         num.value = range.value;
@@ -79,6 +98,7 @@ export function createControl(spec, onChange) {
   help.id = `${id}-help`;
   help.textContent = spec.help;
   wrap.append(help);
+  wrap.querySelector(`#${CSS.escape(id)}`).setAttribute('aria-describedby', describedBy.join(' '));
   set(spec.default);
   return { element: wrap, get, set, spec };
 }

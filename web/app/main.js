@@ -1,8 +1,22 @@
 // main.js - the live artistic-thresholding studio. It talks to the engine
-// only through the worker (web/worker/worker.js; protocol in web/protocol.js)
-// and keeps the user's state (photo bytes, changed parameters, fixes) so a
-// crashed worker can be respawned and restored without a reload.
+// only through the engine client (web/lib/engine-client.mjs: the worker,
+// protocol in web/protocol.js) and keeps the user's state (photo bytes,
+// changed parameters, fixes) so a crashed or cancelled worker is replaced and
+// restored without a reload. What each control does comes from the
+// parameter registry (registry.js: `apply`, `methods`, `styles`).
+import { createEngineClient, isCancelled } from '../lib/engine-client.mjs';
 import { createControl } from './controls.js';
+import {
+  APPLY_NOTES,
+  belongsToMethod,
+  defaultValue,
+  enumText,
+  nextPhoto,
+  resegments,
+  resetByDefaults,
+  sendsAtOnce,
+  shownInStudio,
+} from './registry.js';
 import { parseSettings, serialiseSettings, hashFromValues, textFromHash } from './settings.js';
 import { createEnergyChart } from './chart.js';
 import { initViewport } from './viewport.js';
@@ -11,21 +25,9 @@ import { createFeaturePainter, SWATCHES, checkRle, decodeRle } from './features.
 import { createHistory } from './history.js';
 import { savePhoto, loadPhoto } from './photo-store.js';
 
-const P = WholetoneProtocol;
 const $ = (id) => document.getElementById(id);
 const view = $('view'),
   marks = $('marks');
-
-// Which registry groups show for which segmenter.
-const METHOD_GROUPS = {
-  meanshift: ['meanshift'],
-  fh: ['fh'],
-  slic: ['slic'],
-  slico: ['slic'],
-  quickshift: ['quickshift'],
-  regiongrowth: ['regiongrowth'],
-};
-const LIVE_GROUPS = ['energy', 'anneal', 'post', 'trace'];
 
 const state = {
   photo: null, // {kind: 'bytes', bytes, name} | {kind: 'pixels', pixels, width, height, name}
@@ -35,9 +37,10 @@ const state = {
   width: 0,
   height: 0,
   paused: false,
-  specs: null,
+  specs: null, // the registry: {version, params, presets}
 };
 const controls = new Map(); // name -> control
+const specOf = (name) => state.specs.params.find((p) => p.name === name);
 const chart = createEnergyChart(document.getElementById('chart'), document.getElementById('chart-legend'));
 const STORAGE_KEY = 'wholetone-settings';
 let pendingFixes = null; // fixes from saved settings, applied once their photo is segmented
@@ -53,7 +56,7 @@ function persist() {
 }
 function setControls(values) {
   for (const [name, v] of Object.entries(values)) controls.get(name)?.set(v);
-  showMethodGroups();
+  showMethodParams();
 }
 // Applies a settings object all-or-nothing; returns false (with a message) if rejected.
 // report: how to tell the user (at start-up the message waits for the photo,
@@ -62,7 +65,7 @@ async function applySettings(parsed, source, report = showError) {
   try {
     await call('setParams', { values: parsed.values });
   } catch (err) {
-    report(`${source} rejected: ${err.message}; your current settings are unchanged.`);
+    if (!isCancelled(err)) report(`${source} rejected: ${err.message}; your current settings are unchanged.`);
     return false;
   }
   Object.assign(state.values, parsed.values);
@@ -70,15 +73,12 @@ async function applySettings(parsed, source, report = showError) {
   if (parsed.abstract) abstractMode.setValues(parsed.abstract.values);
   return true;
 }
-let worker = null,
-  nextId = 1,
-  pending = new Map(),
-  restoring = false;
 
-function showError(message) {
-  if (message === CANCELLED) return; // the user's own Cancel is not an error
+// An Error or a message; the user's own Cancel is not an error.
+function showError(what) {
+  if (isCancelled(what)) return;
   const el = $('error');
-  el.textContent = message;
+  el.textContent = what instanceof Error ? what.message : what;
   el.hidden = false;
 }
 function clearError() {
@@ -87,53 +87,54 @@ function clearError() {
 const status = (t) => {
   $('status').textContent = t;
 };
+const count = (name) => {
+  document.body.dataset[name] = String(Number(document.body.dataset[name] || 0) + 1);
+};
 
-// ---- worker -----------------------------------------------------------------
-function spawnWorker() {
-  worker = new Worker('worker/worker.js');
-  worker.onmessage = (e) => onMessage(e.data);
-  worker.onerror = (e) => {
-    e.preventDefault();
-    respawn(`the engine stopped (${e.message || 'crashed'})`);
-  };
-}
-function respawn(why) {
-  if (worker) worker.terminate();
-  for (const p of pending.values()) p.reject(new Error(why));
-  pending = new Map();
-  showError(`${why}; restarting it and restoring your work…`);
-  restoring = true;
-  spawnWorker();
-}
+// ---- the engine ------------------------------------------------------------
+// After a crash the client starts a new worker by itself (respawn), and
+// onReady restores photo, parameters, segmentation and fixes in it.
+const engine = createEngineClient({
+  workerUrl: new URL('../worker/worker.js', import.meta.url),
+  respawn: true,
+  onReady: (info, restart) => (restart ? restoreEngine() : startStudio(info)),
+  onProgress,
+  onFrame: drawFrame,
+  onAbstractProgress: (msg) =>
+    document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
+  onError: (err) => showError(`The optimiser stopped: ${err.message}`),
+  onCrash: (err) =>
+    showError(
+      engine.alive
+        ? `${err.message}; restarting it and restoring your work…`
+        : `${err.message}. Reload the page to try again.`,
+    ),
+});
+// Every request goes through here: long ones show Cancel, and finished
+// segmentations are counted (document.body.dataset.segmentations, for tests).
 function call(type, fields, transfer) {
-  const id = nextId++;
-  const promise = new Promise((resolve, reject) => {
-    pending.set(id, { resolve, reject, type });
-    worker.postMessage(P.request(type, id, fields), transfer || []);
-  });
+  const promise = engine.call(type, fields, transfer);
   if (LONG_CALLS.has(type)) watchLongCall(promise);
+  if (type === 'segment' || (type === 'restore' && fields.resegment))
+    promise.then(
+      () => count('segmentations'),
+      () => {},
+    );
   return promise;
 }
 
 // ---- cancel -------------------------------------------------------------------
 // Decoding, segmenting and exporting are single calls into the engine that
 // cannot be interrupted from inside (a 40-megapixel mean shift takes minutes).
-// Cancel therefore terminates the worker, which stops it at once, starts a
-// fresh one and restores the last state that worked: the previous photo (a
-// photo whose decoding was cancelled was never adopted) and, when a
-// segmentation was cancelled, the segmentation settings it last finished
-// with. The page's own thread never waits on the engine, so it stays usable.
+// Cancel therefore replaces the worker (engine.cancel(): terminated at once,
+// its pending calls reject with a CancelledError, a fresh one starts), and
+// onReady restores the last state that worked: the previous photo (a photo
+// whose decoding was cancelled was never adopted) and, when a segmentation
+// was cancelled, the segmentation settings it last finished with. The page's
+// own thread never waits on the engine, so it stays usable.
 const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export']);
 let longCalls = new Set(),
   cancelTimer = null; // promises of long calls in flight
-const CANCELLED = 'cancelled by the user';
-class CancelledError extends Error {
-  constructor() {
-    super(CANCELLED);
-    this.cancelled = true;
-  }
-}
-const isCancelled = (err) => err && err.cancelled === true;
 function watchLongCall(promise) {
   if (longCalls.size === 0)
     cancelTimer = setTimeout(() => {
@@ -155,22 +156,20 @@ function keepPrevious() {
     state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
 }
 function cancelWork() {
-  const segmenting = [...pending.values()].some((p) => p.type === 'segment');
-  worker.terminate();
-  for (const p of pending.values()) p.reject(new CancelledError());
-  pending = new Map();
+  const segmenting = engine.inFlight().includes('segment');
   longCalls = new Set();
   clearTimeout(cancelTimer);
   $('cancel').hidden = true;
+  engine.cancel();
   if (segmenting && state.segmentedWith) {
-    // Back to the segmentation settings that last finished (live groups kept).
+    // Back to the segmentation settings that last finished (the others are kept).
     for (const [name, c] of controls) {
-      if (LIVE_GROUPS.includes(c.spec.group)) continue;
+      if (!resegments(c.spec)) continue;
       if (name in state.segmentedWith) state.values[name] = state.segmentedWith[name];
       else delete state.values[name];
       c.set(name in state.values ? state.values[name] : c.spec.default);
     }
-    showMethodGroups();
+    showMethodParams();
     persist();
   }
   if (state.previous) {
@@ -181,128 +180,120 @@ function cancelWork() {
     updateFixCount();
   }
   status('Cancelled; restoring the previous state…');
-  document.body.dataset.cancels = String(Number(document.body.dataset.cancels || 0) + 1);
-  restoring = true;
-  spawnWorker();
+  count('cancels');
 }
 $('cancel').addEventListener('click', cancelWork);
-function onMessage(msg) {
-  if (msg.type === 'ready') return onReady(msg);
-  if (msg.type === 'progress') return onProgress(msg);
-  if (msg.type === 'abstractProgress')
-    return document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg }));
-  if (msg.type === 'frame' && msg.id === 0) return drawFrame(msg);
-  if (msg.type === 'error' && (msg.fatal || msg.id === 0)) {
-    const p = pending.get(msg.id);
-    if (p) {
-      pending.delete(msg.id);
-      p.reject(new Error(msg.message));
-    }
-    return respawn(`the engine crashed (${msg.message})`);
-  }
-  const p = pending.get(msg.id);
-  if (!p) return;
-  pending.delete(msg.id);
-  if (msg.type === 'error') p.reject(new Error(msg.message));
-  else p.resolve(msg);
-}
 
 // ---- controls -----------------------------------------------------------------
+// Built from the registry: each parameter's group says where its control
+// sits; its `apply` what a change does and the note it shows; its `methods`
+// when it shows. The abstraction mode builds its own (abstract-mode.js).
 function buildControls(specs) {
-  const byGroup = (g) => specs.params.filter((s) => s.group === g);
-  const seg = $('segment-controls');
-  const add = (parent, spec, before) => {
-    const c = createControl(spec, onParamChange);
+  const shown = specs.params.filter((s) => shownInStudio(s) && s.apply !== 'abstraction');
+  const add = (parent, spec, before = null) => {
+    const c = createControl(spec, onParamChange, { note: APPLY_NOTES[spec.apply] });
     controls.set(spec.name, c);
-    parent.insertBefore(c.element, before || null);
-    return c;
+    parent.insertBefore(c.element, before);
   };
-  add(
-    seg,
-    specs.params.find((s) => s.name === 'method'),
-  );
-  for (const groups of new Set(Object.values(METHOD_GROUPS).flat()))
-    byGroup(groups).forEach((s) => add(seg, s));
-  const energy = $('energy-controls');
-  byGroup('energy').forEach((s) => add(energy, s));
+  const details = (parent, summary) => {
+    const d = document.createElement('details');
+    const s = document.createElement('summary');
+    s.textContent = summary;
+    d.append(s);
+    parent.append(d);
+    return d;
+  };
+  // Photo: the parameters that apply to the next photo (decoding limits).
+  const limits = details($('photo-controls'), 'Limits');
+  shown.filter(nextPhoto).forEach((s) => add(limits, s));
+  // Segmentation: the segmenter, each segmenter's own parameters (shown while
+  // it is chosen), then the rest that re-segments.
+  const seg = $('segment-controls');
+  const method = shown.find((s) => s.name === 'method');
+  add(seg, method);
+  shown.filter((s) => s.methods.length > 0).forEach((s) => add(seg, s));
+  const segMore = details(seg, 'Advanced');
+  shown
+    .filter((s) => resegments(s) && s.methods.length === 0 && s !== method)
+    .forEach((s) => add(segMore, s));
+  // Style, optimiser, post-processing, vector options.
+  shown.filter((s) => s.group === 'energy').forEach((s) => add($('energy-controls'), s));
   const anneal = $('anneal-controls');
   const basic = ['subgraph', 'seed'];
-  const details = document.createElement('details');
-  details.innerHTML = '<summary>Advanced</summary>';
-  byGroup('anneal').forEach((s) =>
-    add(
-      basic.includes(s.name) ? anneal : details,
-      s,
-      basic.includes(s.name) ? anneal.querySelector('.buttons') : null,
-    ),
-  );
-  anneal.append(details);
-  byGroup('post').forEach((s) => add($('post-controls'), s));
-  byGroup('trace').forEach((s) => add($('trace-controls'), s));
-  for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
-  showMethodGroups();
-}
-function showMethodGroups() {
-  const method = controls.get('method').get();
-  const show = METHOD_GROUPS[method] || [];
-  for (const [, c] of controls) {
-    const g = c.spec.group;
-    if (Object.values(METHOD_GROUPS).flat().includes(g)) c.element.hidden = !show.includes(g);
+  const annealMore = details(anneal, 'Advanced');
+  for (const s of shown.filter((p) => p.group === 'anneal')) {
+    if (basic.includes(s.name)) add(anneal, s, anneal.querySelector('.buttons'));
+    else add(annealMore, s);
   }
+  shown.filter((s) => s.group === 'post').forEach((s) => add($('post-controls'), s));
+  shown.filter((s) => s.group === 'trace').forEach((s) => add($('trace-controls'), s));
+  for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
+  showMethodParams();
+}
+function showMethodParams() {
+  const method = controls.get('method').get();
+  for (const [, c] of controls) c.element.hidden = !belongsToMethod(c.spec, method);
 }
 
-let liveTimer = null,
-  liveBatch = {};
+// A change, by the parameter's `apply`: live, restart and picture ones go
+// to the engine at once (slider motion coalesced into one message per
+// animation frame) and the optimisation goes on without a new segmentation;
+// segment ones re-segment once the control is let go (debounced); load ones
+// wait for the next photo.
+let sendTimer = null,
+  sendBatch = {};
 let segTimer = null;
 let gestureOpen = false; // a slider drag is one undo step
 function onParamChange(name, value, committed) {
   const spec = controls.get(name).spec;
   if (!gestureOpen) timeline.record();
   gestureOpen = !committed;
-  if (name === 'method') showMethodGroups();
-  if (LIVE_GROUPS.includes(spec.group)) {
-    // Live: coalesce slider motion into one message per animation frame.
-    liveBatch[name] = value;
-    if (!liveTimer) liveTimer = requestAnimationFrame(flushLive);
-  } else if (committed) {
+  if (name === 'method') showMethodParams();
+  if (sendsAtOnce(spec)) {
+    sendBatch[name] = value;
+    if (!sendTimer) sendTimer = requestAnimationFrame(sendNow);
+  } else if (committed && resegments(spec)) {
     clearTimeout(segTimer);
     const batch = { [name]: value };
     segTimer = setTimeout(() => applyAndSegment(batch), 200);
+  } else if (committed && nextPhoto(spec)) {
+    applyForNextPhoto(spec, value);
   }
 }
-async function flushLive() {
-  liveTimer = null;
-  const batch = liveBatch;
-  liveBatch = {};
+async function sendNow() {
+  sendTimer = null;
+  const batch = sendBatch;
+  sendBatch = {};
+  if (await applyValues(batch)) document.body.dataset.lastChange = String(performance.now());
+}
+// setParams, all or nothing: on success the values become the state, on a
+// refusal the controls go back and the engine's message is shown.
+async function applyValues(batch) {
   try {
     await call('setParams', { values: batch });
-    Object.assign(state.values, batch);
-    clearError();
-    persist();
-    document.body.dataset.lastChange = String(performance.now());
   } catch (err) {
-    showError(err.message);
+    showError(err);
     revertControls(batch);
+    return false;
   }
+  Object.assign(state.values, batch);
+  clearError();
+  persist();
+  return true;
 }
 function revertControls(batch) {
   for (const name of Object.keys(batch)) {
     const spec = controls.get(name).spec;
     controls.get(name).set(name in state.values ? state.values[name] : spec.default);
   }
+  showMethodParams();
 }
 async function applyAndSegment(batch) {
-  try {
-    await call('setParams', { values: batch });
-    Object.assign(state.values, batch);
-    clearError();
-    persist();
-  } catch (err) {
-    showError(err.message);
-    revertControls(batch);
-    return;
-  }
-  if (state.photo) segment();
+  if ((await applyValues(batch)) && state.photo) segment();
+}
+async function applyForNextPhoto(spec, value) {
+  if (await applyValues({ [spec.name]: value }))
+    status(`${spec.label}: ${value}; it applies to the next photo you open.`);
 }
 
 // ---- photo, segmentation, frames ------------------------------------------------
@@ -350,7 +341,7 @@ function offerDownscale(bytes, name) {
       state.photo = { kind: 'pixels', pixels, width: w, height: h, name };
       await afterLoad(loaded, `${name} (downscaled to ${w}×${h})`);
     } catch (err) {
-      showError(`${name}: ${err.message}`);
+      if (!isCancelled(err)) showError(`${name}: ${err.message}`);
     }
   };
 }
@@ -395,7 +386,7 @@ async function segment() {
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
   } catch (err) {
     if (isCancelled(err)) return;
-    showError(err.message);
+    showError(err);
     document.body.dataset.state = 'error';
   }
 }
@@ -430,8 +421,7 @@ function onProgress(p) {
       ` · ${p.steps} steps · ${phase}`,
   );
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
-  document.body.dataset.progress = String(Number(document.body.dataset.progress || 0) + 1);
-  if (restoring && p.done) restoring = false;
+  count('progress');
 }
 
 // ---- fixes ------------------------------------------------------------------------
@@ -451,7 +441,7 @@ async function fixAt(x, y, value) {
     clearError();
     persist();
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 }
 function drawMarks() {
@@ -476,42 +466,44 @@ function updateFixCount() {
 }
 
 // ---- wiring -------------------------------------------------------------------------
-async function onReady(msg) {
-  if (!state.specs) {
-    state.specs = msg.params;
-    buildControls(msg.params);
-    abstractMode.build(msg.params);
-    status(`Engine ${msg.version} ready.`);
-    // Restore: parameters from a link's #settings= first, else from what this
-    // browser kept; fixes (which belong to a photo) from what this browser kept.
-    let stored = null,
-      linked = null;
-    try {
-      const text = localStorage.getItem(STORAGE_KEY);
-      if (text) stored = parseSettings(text, msg.params);
-    } catch (err) {
-      startupNotes.push(`The saved settings were ignored: ${err.message}.`);
-    }
-    try {
-      const text = textFromHash(location.hash);
-      if (text) linked = parseSettings(text, msg.params);
-    } catch (err) {
-      startupNotes.push(`${err.message}; using the saved settings or the defaults.`);
-    }
-    const chosen = linked || stored;
-    if (
-      chosen &&
-      (await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings', (m) =>
-        startupNotes.push(m),
-      ))
-    )
-      if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
-    pendingFeatures = readStoredFeatures();
-    if (!(await openStoredPhoto())) await openUrl($('sample').value);
-    showStartupNotes();
-    return;
+// The first worker is up: build the controls from its registry, apply the
+// saved settings and open the stored photo (or the sample).
+async function startStudio(info) {
+  state.specs = info;
+  buildControls(info);
+  abstractMode.build(info);
+  status(`Engine ${info.version} ready.`);
+  // Restore: parameters from a link's #settings= first, else from what this
+  // browser kept; fixes (which belong to a photo) from what this browser kept.
+  let stored = null,
+    linked = null;
+  try {
+    const text = localStorage.getItem(STORAGE_KEY);
+    if (text) stored = parseSettings(text, info);
+  } catch (err) {
+    startupNotes.push(`The saved settings were ignored: ${err.message}.`);
   }
-  // A respawned worker: restore photo, parameters, segmentation and fixes.
+  try {
+    const text = textFromHash(location.hash);
+    if (text) linked = parseSettings(text, info);
+  } catch (err) {
+    startupNotes.push(`${err.message}; using the saved settings or the defaults.`);
+  }
+  const chosen = linked || stored;
+  if (
+    chosen &&
+    (await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings', (m) =>
+      startupNotes.push(m),
+    ))
+  )
+    if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
+  pendingFeatures = readStoredFeatures();
+  if (!(await openStoredPhoto())) await openUrl($('sample').value);
+  showStartupNotes();
+}
+// A new worker after a crash or a cancel: restore photo, parameters,
+// segmentation and fixes (state holds what last worked).
+async function restoreEngine() {
   try {
     let restored = null; // the photo as the new worker decoded it
     if (state.photo?.kind === 'bytes') restored = await call('load', { bytes: state.photo.bytes.slice(0) });
@@ -530,9 +522,10 @@ async function onReady(msg) {
     }
     clearError();
     status('The engine was restarted; your work is restored.');
-    document.body.dataset.respawns = String(Number(document.body.dataset.respawns || 0) + 1);
+    count('respawns');
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { photo: restored } }));
   } catch (err) {
+    if (isCancelled(err)) return; // cancelled meanwhile: the next worker restores
     showError(`could not restore after a restart: ${err.message}`);
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { failed: true } }));
   }
@@ -599,7 +592,7 @@ $('clear-fixes').addEventListener('click', async () => {
     updateFixCount();
     persist();
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 $('pause').addEventListener('click', async () => {
@@ -608,7 +601,7 @@ $('pause').addEventListener('click', async () => {
   try {
     await call(state.paused ? 'pause' : 'anneal', {});
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 $('restart').addEventListener('click', async () => {
@@ -622,7 +615,7 @@ $('restart').addEventListener('click', async () => {
   try {
     await call('restart', { seed });
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 $('preset').addEventListener('change', async (e) => {
@@ -632,17 +625,15 @@ $('preset').addEventListener('change', async (e) => {
   timeline.record();
   try {
     await call('preset', { name });
-    // Mirror the preset on the sliders: its values, and defaults for the rest of its groups.
-    for (const [pname, c] of controls) {
-      if (c.spec.group !== 'energy' && c.spec.group !== 'post') continue;
-      const v = pname in preset.values ? preset.values[pname] : c.spec.default;
-      c.set(v);
-      state.values[pname] = v;
+    // The registry lists every value a preset sets: the sliders show exactly those.
+    for (const [pname, v] of Object.entries(preset.values)) {
+      controls.get(pname)?.set(v);
+      state.values[pname] = enumText(specOf(pname), v);
     }
     clearError();
     persist();
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 for (const r of document.querySelectorAll('input[name=view]')) {
@@ -651,7 +642,7 @@ for (const r of document.querySelectorAll('input[name=view]')) {
     try {
       drawFrame(await call('view', { view: r.value }));
     } catch (err) {
-      showError(err.message);
+      showError(err);
     }
   });
 }
@@ -660,7 +651,7 @@ $('export-png').addEventListener('click', async () => {
     const r = await call('export', { format: 'png' });
     download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-wholetone.png`);
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 $('export-svg').addEventListener('click', async () => {
@@ -668,7 +659,7 @@ $('export-svg').addEventListener('click', async () => {
     const r = await call('export', { format: 'svg' });
     download(new Blob([r.text], { type: r.mime }), `${baseName()}-wholetone.svg`);
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 });
 $('export-settings').addEventListener('click', () => {
@@ -704,10 +695,9 @@ $('import-settings').addEventListener('change', async (e) => {
   persist();
 });
 $('reset').addEventListener('click', async () => {
+  // The optimiser, energy and picture parameters (registry.js resetByDefaults).
   const values = {};
-  for (const [name, c] of controls)
-    if (['energy', 'post', 'anneal', 'trace'].includes(c.spec.group))
-      values[name] = c.spec.type === 'enum' ? c.spec.choices[c.spec.default] : c.spec.default;
+  for (const [name, c] of controls) if (resetByDefaults(c.spec)) values[name] = defaultValue(c.spec);
   timeline.record();
   if (await applySettings({ values }, 'the defaults')) {
     clearError();
@@ -785,7 +775,7 @@ async function featuresChanged() {
   try {
     await pushFeatures();
   } catch (err) {
-    showError(err.message);
+    showError(err);
     return;
   }
   persistFeatures();
@@ -987,7 +977,7 @@ $('feature-file').addEventListener('change', async (e) => {
     timeline.record(before);
     painter.setMap(new Int32Array(r.values), r.width, r.height);
   } catch (err) {
-    showError(`${f.name}: ${err.message}; the features are unchanged.`);
+    if (!isCancelled(err)) showError(`${f.name}: ${err.message}; the features are unchanged.`);
     return;
   }
   clearError();
@@ -1009,7 +999,6 @@ function captureState() {
     () => ({ ...snap, assignment: null }),
   );
 }
-const enumText = (spec, v) => (spec.type === 'enum' && typeof v === 'number' ? spec.choices[v] : v);
 async function restoreState(s) {
   if (!s || s.photo !== state.photo) return;
   clearTimeout(featureTimer);
@@ -1023,7 +1012,7 @@ async function restoreState(s) {
     const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
     if (want === have) continue;
     diff[name] = want;
-    if (!LIVE_GROUPS.includes(c.spec.group)) resegment = true;
+    if (resegments(c.spec)) resegment = true;
   }
   const featuresDiffer = s.features !== painter.snapshot();
   // The worker keeps the assignment buffer of a snapshot: send a copy.
@@ -1068,7 +1057,7 @@ function runHistory(kind) {
     (done) => {
       if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
     },
-    (err) => showError(`${kind} failed: ${err.message}`),
+    (err) => !isCancelled(err) && showError(`${kind} failed: ${err.message}`),
   );
 }
 $('undo').addEventListener('click', () => runHistory('undo'));
@@ -1088,6 +1077,5 @@ document.addEventListener('keydown', (ev) => {
   runHistory(k === 'y' || ev.shiftKey ? 'redo' : 'undo');
 });
 
-spawnWorker();
 // Diagnostics for tests: make the engine trap, as a crash would.
 window.wholetoneSelfTest = () => call('selfTest', { kind: 'trap' }).catch(() => {});

@@ -3,6 +3,8 @@
 // file), and serialise the current one. Validation here is structural;
 // parameter ranges are checked by the engine (the worker's setParams is
 // all-or-nothing), so a bad file can never leave the state half-applied.
+import { isAbstractionParam } from './registry.js';
+
 export const SETTINGS_VERSION = 1;
 const MAX_TEXT = 1 << 20;
 
@@ -46,8 +48,9 @@ export function parseSettings(text, specs) {
       fixes.push({ x: f.x, y: f.y, value: f.value });
     }
   }
-  // The region-abstraction mode's own values (registry group "regiongrowth",
-  // kept apart from the segmenter's controls of the same names). They reach
+  // The region-abstraction mode's own values (the parameters its styles read,
+  // registry.js isAbstractionParam; kept apart from the segmenter's controls
+  // of the same names). They reach
   // the engine only when an abstraction runs, so ranges are checked here.
   let abstract = null;
   if (obj.abstract !== undefined) {
@@ -64,7 +67,7 @@ export function parseSettings(text, specs) {
     abstract = { values: {} };
     for (const [k, v] of Object.entries(a.values)) {
       const spec = known.get(k);
-      if (!spec || spec.group !== 'regiongrowth')
+      if (!spec || !isAbstractionParam(spec))
         throw new Error(`settings: unknown abstraction parameter '${k}'`);
       const ok =
         spec.type === 'enum'

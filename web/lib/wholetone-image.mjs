@@ -13,10 +13,17 @@
 // boolean attribute means 1). Parameters not given are the engine's defaults,
 // a preset's values sit between the defaults and the attributes, so the
 // picture depends only on the attributes. Changing any of them re-renders
-// (a run in progress is abandoned).
+// (a run in progress is abandoned), doing only what the change needs, as
+// each parameter's registry entry (`apply`) says: a new photo or a 'load'
+// parameter (max-pixels) loads the photo again; a 'segment' parameter
+// re-segments; a 'live' or 'restart' parameter starts a fresh optimisation
+// from the seed on the same segmentation (never a reheat of the old run,
+// whose result would depend on the order of the changes); a 'picture'
+// parameter only redraws.
 //
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
-// regions, progress}} after each render; 'wholetone-error' {detail:
+// regions, progress, segmented}} after each render (segmented: whether this
+// render segmented the photo anew); 'wholetone-error' {detail:
 // {message, error}} when the engine refuses the photo or a parameter - the
 // message is also shown as text inside the element, and the previous picture
 // stays. The element's `state` attribute is one of empty (no src), loading,
@@ -64,7 +71,7 @@ export class WholetoneImage extends HTMLElement {
     root.append(this._canvas, this._error);
     this._wt = null;
     this._specs = null; // {params, presets} once the engine is up
-    this._loadedSrc = null;
+    this._forget();
     this._dirty = false;
     this._busy = false;
     this._abort = null;
@@ -85,7 +92,7 @@ export class WholetoneImage extends HTMLElement {
     if (this._abort) this._abort.abort();
     if (this._wt) this._wt.terminate();
     this._wt = null;
-    this._loadedSrc = null;
+    this._forget();
   }
 
   // The engine instance (see wholetone.mjs), e.g. for fix() or exportSvg().
@@ -157,12 +164,37 @@ export class WholetoneImage extends HTMLElement {
     return values;
   }
 
+  // What the engine holds: nothing (a new engine, or none).
+  _forget() {
+    this._loadedSrc = null; // the photo loaded
+    this._applied = null; // the parameter values it has, {name: value}
+    this._regions = null; // the regions of its segmentation (null: not segmented)
+  }
+
+  // What it takes to show these values of this photo, from each changed
+  // parameter's `apply` (see the top of this file): {load, segment, send},
+  // send = the values to set first.
+  _plan(values, src) {
+    const applied = this._applied;
+    const changed = this._specs.params.filter(
+      (p) => !applied || String(values[p.name]) !== String(applied[p.name]),
+    );
+    const needs = (apply) => changed.some((p) => p.apply === apply);
+    const load = src !== this._loadedSrc || needs('load');
+    const segment = load || this._regions === null || needs('segment');
+    const send = {};
+    for (const p of changed) send[p.name] = values[p.name];
+    // The seed applies as 'restart': sent, it starts a fresh run on the same segmentation.
+    if (!segment && (needs('live') || needs('restart'))) send.seed = values.seed;
+    return { load, segment, send };
+  }
+
   // The engine died by itself: start a new one and render again, once per
   // successful render (a photo that crashes the engine every time shows the error).
   _onCrash(wt, err) {
     if (this._wt !== wt) return;
     this._wt = null;
-    this._loadedSrc = null;
+    this._forget();
     if (!this.isConnected) return;
     if (this._recovered) {
       this._showError(err);
@@ -227,16 +259,23 @@ export class WholetoneImage extends HTMLElement {
       this._setState('loading');
       if (!this._specs) this._specs = await wt.ready;
       const values = this._values();
-      if (src !== this._loadedSrc) {
-        await wt.load(src);
+      const plan = this._plan(values, src);
+      if (Object.keys(plan.send).length) {
+        await wt.setParams(plan.send); // all or nothing: on an error the engine keeps what it had
+        this._applied = values;
+      }
+      if (plan.load) {
+        await wt.load(src); // a failure keeps the previous photo and its segmentation
         this._loadedSrc = src;
+        this._regions = null;
       }
       if (this._dirty) return;
-      this._setState('segmenting');
-      await wt.setParams(values);
-      // Re-segmenting on every change restarts the optimiser from the seed, so
-      // the picture depends only on the attributes, never on their history.
-      const seg = await wt.segment();
+      if (plan.segment) {
+        // A new segmentation starts the optimiser from the seed.
+        this._setState('segmenting');
+        this._regions = null; // on a failure, the segmentation no longer matches the values
+        this._regions = (await wt.segment()).regions;
+      }
       if (this._dirty) return;
       this._setState('optimising');
       this._optimising = true;
@@ -253,7 +292,13 @@ export class WholetoneImage extends HTMLElement {
         new CustomEvent('wholetone-done', {
           bubbles: true,
           composed: true,
-          detail: { width: shown.width, height: shown.height, regions: seg.regions, progress },
+          detail: {
+            width: shown.width,
+            height: shown.height,
+            regions: this._regions,
+            progress,
+            segmented: plan.segment,
+          },
         }),
       );
     } catch (error) {
