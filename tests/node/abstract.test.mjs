@@ -340,6 +340,85 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
   assert.equal(tries, triesThen, 'no lane workers asked again');
 });
 
+// worker.js's lane workers (createLanePool in worker-core.js), with lane
+// worker stand-ins that run createLaneCore in this process.
+test('worker: createLanePool starts a lane worker per lane, reuses it, and replaces a broken one', async () => {
+  const { createLanePool, createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  const started = [];
+  let behaviour = 'lane'; // what the next lane worker does: 'lane' | 'fatal' | 'error' | 'event'
+  class LaneWorker extends EventTarget {
+    constructor() {
+      super();
+      this.behaviour = behaviour;
+      started.push(this);
+    }
+    postMessage(msg) {
+      const reply = (m) => setImmediate(() => this.dispatchEvent(new MessageEvent('message', { data: m })));
+      setImmediate(() => {
+        if (this.behaviour === 'lane') createLaneCore(M, reply).handle(msg);
+        else if (this.behaviour === 'event')
+          this.dispatchEvent(Object.assign(new Event('error'), { message: 'out of memory' }));
+        else
+          reply({
+            id: msg.id,
+            type: 'error',
+            message: 'growth-k must be positive',
+            fatal: this.behaviour === 'fatal',
+          });
+      });
+    }
+    terminate() {
+      this.terminated = true;
+    }
+  }
+  const pool = createLanePool(() => new LaneWorker(), 2);
+  assert.equal(pool.count, 2);
+  const photo = M.decodeImage(small);
+  const request = (lane) => ({
+    pixels: photo.pixels.slice().buffer,
+    width: photo.width,
+    height: photo.height,
+    style: 'modal',
+    values: {},
+    lane,
+    lanes: 2,
+  });
+  let progress = 0;
+  const results = await Promise.all([0, 1].map((lane) => pool.run(request(lane), () => ++progress)));
+  assert.ok(
+    results.every((r) => r.owner && r.sizes),
+    'lane results',
+  );
+  assert.ok(progress >= 2);
+  await pool.run(request(0), () => {});
+  assert.equal(started.length, 2, 'one lane worker per lane, reused');
+  // The engine refused (not fatal): the lane worker stays.
+  started[0].behaviour = 'error';
+  const refused = await pool.run(request(0), () => {}).catch((e) => e);
+  assert.match(refused.message, /growth-k/);
+  assert.equal(refused.laneWorkerFailed, undefined);
+  assert.equal(started[0].terminated, undefined);
+  // A trap in a lane worker, or the worker failing: dropped, replaced next time.
+  for (const how of ['fatal', 'event']) {
+    started[0].behaviour = how;
+    const err = await pool.run(request(0), () => {}).catch((e) => e);
+    assert.equal(err.laneWorkerFailed, true, how);
+    assert.equal(started[0].terminated, true);
+    behaviour = 'lane';
+    const n = started.length;
+    await pool.run(request(0), () => {});
+    assert.equal(started.length, n + 1, `${how}: a new lane worker`);
+    started.unshift(started.pop()); // the current lane 0 worker first
+  }
+  // Workers that cannot start: a failure the worker answers by growing in one lane.
+  const none = createLanePool(() => {
+    throw new Error('Worker is not defined');
+  }, 4);
+  const err = await none.run(request(0), () => {}).catch((e) => e);
+  assert.equal(err.laneWorkerFailed, true);
+  assert.match(err.message, /could not start: Worker is not defined/);
+});
+
 test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstract; bad lane sets refused', () => {
   const s = new M.Session();
   s.loadImage(small);
