@@ -191,6 +191,22 @@ test('client: an engine that cannot start is never respawned; ready rejects with
   }
 });
 
+test('client: a Worker that cannot be created finishes the client with a message', async () => {
+  const crashes = [];
+  const client = createEngineClient({
+    createWorker: () => {
+      throw new Error('Worker is not defined');
+    },
+    respawn: true,
+    onCrash: (e) => crashes.push(e.message),
+  });
+  await assert.rejects(client.ready, /the engine could not start \(Worker is not defined\)/);
+  await assert.rejects(client.call('segment', {}), /could not start/);
+  assert.equal(client.alive, false);
+  await tick();
+  assert.deepEqual(crashes, ['the engine could not start (Worker is not defined)']);
+});
+
 test('client: terminate rejects pending and later calls with its message, and is no crash', async () => {
   const { client, worker, seen } = fakeClient({ respawn: true });
   worker().ready();

@@ -103,12 +103,11 @@ const engine = createEngineClient({
   onAbstractProgress: (msg) =>
     document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
   onError: (err) => showError(`The optimiser stopped: ${err.message}`),
-  onCrash: (err) =>
-    showError(
-      engine.alive
-        ? `${err.message}; restarting it and restoring your work…`
-        : `${err.message}. Reload the page to try again.`,
-    ),
+  onCrash: (err) => {
+    if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);
+    status('The engine could not start.');
+    showError(`${err.message}. Reload the page to try again.`);
+  },
 });
 // Every request goes through here: long ones show Cancel, and finished
 // segmentations are counted (document.body.dataset.segmentations, for tests).
@@ -379,6 +378,7 @@ async function segment() {
     }
     pendingFixes = null;
     state.segmentedWith = Object.assign({}, state.values);
+    failedRestores = 0; // this photo segments: worth restoring after a crash
     state.previous = null; // the new photo is adopted
     adoptPhoto();
     document.body.dataset.regions = r.regions;
@@ -503,7 +503,16 @@ async function startStudio(info) {
 }
 // A new worker after a crash or a cancel: restore photo, parameters,
 // segmentation and fixes (state holds what last worked).
+// A photo that crashes the engine every time would restart it forever: after
+// two restores in a row that failed, the new engine is left empty.
+let failedRestores = 0;
 async function restoreEngine() {
+  if (failedRestores >= 2) {
+    status('The engine was restarted without your photo.');
+    showError('Restoring your work failed twice (the engine crashed again); open a photo to go on.');
+    document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { failed: true } }));
+    return;
+  }
   try {
     let restored = null; // the photo as the new worker decoded it
     if (state.photo?.kind === 'bytes') restored = await call('load', { bytes: state.photo.bytes.slice(0) });
@@ -520,12 +529,14 @@ async function restoreEngine() {
       for (const f of state.fixes) await call('fix', f);
       if (state.view !== 'result') drawFrame(await call('view', { view: state.view }));
     }
+    failedRestores = 0;
     clearError();
     status('The engine was restarted; your work is restored.');
     count('respawns');
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { photo: restored } }));
   } catch (err) {
     if (isCancelled(err)) return; // cancelled meanwhile: the next worker restores
+    ++failedRestores;
     showError(`could not restore after a restart: ${err.message}`);
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { failed: true } }));
   }

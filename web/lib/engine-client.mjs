@@ -76,7 +76,18 @@ export function createEngineClient(options = {}) {
   function start(why) {
     restart = why;
     workerReady = false;
-    const w = createWorker(workerUrl);
+    let w;
+    try {
+      w = createWorker(workerUrl);
+    } catch (err) {
+      // e.g. no Worker here, or a Content-Security-Policy that forbids it
+      worker = null;
+      dead = new Error(`the engine could not start (${err.message})`);
+      rejectReady(dead);
+      const failure = dead;
+      queueMicrotask(() => notify('onCrash', failure)); // after createEngineClient returns
+      return;
+    }
     worker = w;
     // Messages and errors of a worker that was replaced are ignored.
     w.onmessage = (e) => {
