@@ -134,6 +134,18 @@ test('client: cancel terminates the worker at once, rejects pending calls as can
   assert.deepEqual(seen.crashes, [], 'a cancel is not a crash');
 });
 
+test('client: a cancel before any engine was up still gives the first ready', async () => {
+  const { client, workers, worker, seen } = fakeClient();
+  client.cancel();
+  assert.equal(workers.length, 2);
+  worker().ready();
+  assert.equal((await client.ready).version, '9.9');
+  assert.deepEqual(
+    seen.ready.map((r) => r.restart),
+    [null],
+  );
+});
+
 test('client with respawn: a fatal error rejects the calls, reports the crash and starts a new worker', async () => {
   const { client, workers, worker, seen } = fakeClient({ respawn: true });
   worker().ready();

@@ -62,7 +62,8 @@ export function createEngineClient(options = {}) {
 
   let worker = null; // the current worker
   let workerReady = false; // it sent `ready`
-  let restart = null; // why the current worker was started (null: the first)
+  let restart = null; // why the current worker was started (null: no worker was ready before)
+  let everReady = false; // some worker sent `ready`
   let pending = new Map(); // id -> {type, resolve, reject}
   let nextId = 1;
   let dead = null; // an Error once finished
@@ -132,8 +133,10 @@ export function createEngineClient(options = {}) {
     if (msg.type === 'ready') {
       workerReady = true;
       const info = { version: msg.version, params: msg.params.params, presets: msg.params.presets };
-      if (!restart) resolveReady(info);
-      return notify('onReady', info, restart);
+      if (everReady) return notify('onReady', info, restart);
+      everReady = true; // the first engine up (even if a cancel replaced an earlier worker)
+      resolveReady(info);
+      return notify('onReady', info, null);
     }
     if (msg.type === 'error' && msg.fatal) {
       // The engine trapped: its wasm instance is unusable.
