@@ -265,7 +265,8 @@ export class WholetoneImage extends HTMLElement {
         this._applied = values;
       }
       if (plan.load) {
-        await wt.load(src); // a failure keeps the previous photo and its segmentation
+        this._loadedSrc = null; // until it loads: a failure is retried at the next render
+        await wt.load(src);
         this._loadedSrc = src;
         this._regions = null;
       }
