@@ -9,9 +9,10 @@ mode="${1:-test}"
 pkgs=(cmake g++ make emscripten catch2 libstb-dev nodejs)
 if [ "$mode" = test ]; then
   # chromium: browser tests; librsvg2-bin: independent SVG renderer for the
-  # tracer fidelity tests; clang + libclang-rt-14-dev: libFuzzer targets.
-  # time: CPU seconds of CLI runs in tests/node/bad-input.test.mjs.
-  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev time)
+  # tracer fidelity tests; clang + libclang-rt-14-dev: libFuzzer targets;
+  # clang-format: the lint tier (scripts/lint.sh); time: CPU seconds of CLI
+  # runs in tests/node/bad-input.test.mjs.
+  pkgs+=(chromium librsvg2-bin clang libclang-rt-14-dev clang-format time)
 fi
 missing=()
 for p in "${pkgs[@]}"; do
@@ -24,8 +25,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# npm packages (playwright-core only; no browser download). Reinstall when
-# the lock file changed since the last install.
+# npm packages (devDependencies: playwright-core, prettier, eslint; no
+# browser download). Reinstall when the lock file changed since the last
+# install.
 stamp=node_modules/.wholetone-lock
 if [ ! -f "$stamp" ] || ! cmp -s package-lock.json "$stamp"; then
   echo "setup: npm ci"

@@ -4,7 +4,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { loadModule, fixtures, nativeCli, runCli } from './support.mjs';
+import { loadModule, fixtures, runCli } from './support.mjs';
 
 const M = await loadModule();
 
@@ -47,11 +47,16 @@ test('bad bytes throw a JS Error with the engine message', () => {
   ];
   for (const [name, re] of cases) {
     const bytes = readFileSync(path.join(fixtures, 'bad', name));
-    assert.throws(() => M.decodeImage(bytes), (e) => e instanceof Error && re.test(e.message),
-      name);
+    assert.throws(
+      () => M.decodeImage(bytes),
+      (e) => e instanceof Error && re.test(e.message),
+      name,
+    );
   }
   assert.throws(() => M.decodeImage('not bytes'), /expected a Uint8Array/);
-  assert.throws(() => M.decodeImage(readFileSync(path.join(fixtures, 'small.png')), 100),
-    /above the limit of 100 pixels/);
+  assert.throws(
+    () => M.decodeImage(readFileSync(path.join(fixtures, 'small.png')), 100),
+    /above the limit of 100 pixels/,
+  );
   assert.throws(() => M.decodeImage(new Uint8Array(1), NaN), /max-pixels/);
 });

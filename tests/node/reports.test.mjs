@@ -25,8 +25,16 @@ function bothReports(t, cliArgs, values, prepare) {
   t.after(() => rmSync(dir, { recursive: true, force: true }));
   const args = cliArgs(dir);
   const flags = Object.entries(values).flatMap(([k, v]) => [`--${k}`, String(v)]);
-  const cli = runCli('native', ['threshold', path.join(fixtures, 'small.png'), ...flags, ...args,
-    '-o', path.join(dir, 'bw.png'), '--report', path.join(dir, 'report.json')]);
+  const cli = runCli('native', [
+    'threshold',
+    path.join(fixtures, 'small.png'),
+    ...flags,
+    ...args,
+    '-o',
+    path.join(dir, 'bw.png'),
+    '--report',
+    path.join(dir, 'report.json'),
+  ]);
   assert.equal(cli.status, 0, cli.stderr.toString());
   const s = new M.Session();
   try {
@@ -34,8 +42,12 @@ function bothReports(t, cliArgs, values, prepare) {
     s.setParams(values);
     prepare(s, dir);
     while (!s.step(1e9).done);
-    return { cli: JSON.parse(readFileSync(path.join(dir, 'report.json'), 'utf8')), wasm: JSON.parse(s.reportJson()),
-      png: readFileSync(path.join(dir, 'bw.png')), wasmPng: Buffer.from(s.exportPng()) };
+    return {
+      cli: JSON.parse(readFileSync(path.join(dir, 'report.json'), 'utf8')),
+      wasm: JSON.parse(s.reportJson()),
+      png: readFileSync(path.join(dir, 'bw.png')),
+      wasmPng: Buffer.from(s.exportPng()),
+    };
   } finally {
     s.delete();
   }
@@ -44,14 +56,24 @@ function bothReports(t, cliArgs, values, prepare) {
 const values = { method: 'slic', 'slic-region-size': 6, 'w-area': 1, 'target-area': 0.4 };
 
 test('threshold --fix: CLI and wasm give the same report and picture', (t) => {
-  const fixes = JSON.stringify({ fixes: [{ region: 0, value: 'black' }, { x: 40, y: 20, value: 'white' }] });
-  const r = bothReports(t, (dir) => {
-    writeFileSync(path.join(dir, 'fixes.json'), fixes);
-    return ['--fix', path.join(dir, 'fixes.json')];
-  }, values, (s) => {
-    s.segment();
-    s.setFixes(fixes);
+  const fixes = JSON.stringify({
+    fixes: [
+      { region: 0, value: 'black' },
+      { x: 40, y: 20, value: 'white' },
+    ],
   });
+  const r = bothReports(
+    t,
+    (dir) => {
+      writeFileSync(path.join(dir, 'fixes.json'), fixes);
+      return ['--fix', path.join(dir, 'fixes.json')];
+    },
+    values,
+    (s) => {
+      s.segment();
+      s.setFixes(fixes);
+    },
+  );
   assert.equal(r.wasm.fixes.length, 2);
   assert.equal(r.wasm.assignment[0], 1);
   assert.deepEqual(withoutClock(r.cli), withoutClock(r.wasm));
@@ -59,15 +81,23 @@ test('threshold --fix: CLI and wasm give the same report and picture', (t) => {
 });
 
 test('threshold --labels: CLI and wasm give the same report', (t) => {
-  const r = bothReports(t, (dir) => {
-    const labels = path.join(dir, 'labels.png');
-    assert.equal(runCli('native', ['segment', path.join(fixtures, 'small.png'), '--method', 'fh',
-      '-o', labels]).status, 0);
-    return ['--labels', labels];
-  }, values, (s, dir) => {
-    s.useLabels(readFileSync(path.join(dir, 'labels.png')));
-    s.segment();
-  });
+  const r = bothReports(
+    t,
+    (dir) => {
+      const labels = path.join(dir, 'labels.png');
+      assert.equal(
+        runCli('native', ['segment', path.join(fixtures, 'small.png'), '--method', 'fh', '-o', labels])
+          .status,
+        0,
+      );
+      return ['--labels', labels];
+    },
+    values,
+    (s, dir) => {
+      s.useLabels(readFileSync(path.join(dir, 'labels.png')));
+      s.segment();
+    },
+  );
   assert.equal(r.wasm.segmenter, 'labels');
   assert.deepEqual(withoutClock(r.cli), withoutClock(r.wasm));
 });
@@ -80,11 +110,23 @@ test('fix lists through wasm: malformed or out-of-range lists are JS Errors and 
     assert.throws(() => s.setFixes('[]'), /not segmented/);
     s.segment();
     s.setFixes([{ region: 1, value: 1 }]);
-    for (const [list, re] of [['[{"region":99999,"value":1}]', /fixes: fix 0: region 99999 is outside 0\.\.\d+/],
+    for (const [list, re] of [
+      ['[{"region":99999,"value":1}]', /fixes: fix 0: region 99999 is outside 0\.\.\d+/],
       ['[{"x":64,"y":0,"value":0}]', /pixel \(64, 0\) is outside the 64x43 image/],
-      ['[{"region":1}]', /fix 0 has no "value"/], ['{', /fixes: /], [[{ region: 1, value: 'grey' }], /"value" must be/]]) {
-      assert.throws(() => s.setFixes(list), (e) => e instanceof Error && re.test(e.message), String(list));
-      assert.deepEqual(s.fixes().map((f) => f.value), ['black'], 'the earlier fixes stay');
+      ['[{"region":1}]', /fix 0 has no "value"/],
+      ['{', /fixes: /],
+      [[{ region: 1, value: 'grey' }], /"value" must be/],
+    ]) {
+      assert.throws(
+        () => s.setFixes(list),
+        (e) => e instanceof Error && re.test(e.message),
+        String(list),
+      );
+      assert.deepEqual(
+        s.fixes().map((f) => f.value),
+        ['black'],
+        'the earlier fixes stay',
+      );
     }
   } finally {
     s.delete();

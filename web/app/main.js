@@ -1,9 +1,22 @@
 // main.js - the live artistic-thresholding studio. It talks to the engine
-// only through the worker (web/worker/worker.js; protocol in web/protocol.js)
-// and keeps the user's state (photo bytes, changed parameters, fixes) so a
-// crashed worker can be respawned and restored without a reload.
-/* global WholetoneProtocol */
+// only through the engine client (web/lib/engine-client.mjs: the worker,
+// protocol in web/protocol.js) and keeps the user's state (photo bytes,
+// changed parameters, fixes) so a crashed or cancelled worker is replaced and
+// restored without a reload. What each control does comes from the
+// parameter registry (registry.js: `apply`, `methods`, `styles`).
+import { createEngineClient, isCancelled } from '../lib/engine-client.mjs';
 import { createControl } from './controls.js';
+import {
+  APPLY_NOTES,
+  belongsToMethod,
+  defaultValue,
+  enumText,
+  nextPhoto,
+  resegments,
+  resetByDefaults,
+  sendsAtOnce,
+  shownInStudio,
+} from './registry.js';
 import { parseSettings, serialiseSettings, hashFromValues, textFromHash } from './settings.js';
 import { createEnergyChart } from './chart.js';
 import { initViewport } from './viewport.js';
@@ -12,39 +25,38 @@ import { createFeaturePainter, SWATCHES, checkRle, decodeRle } from './features.
 import { createHistory } from './history.js';
 import { savePhoto, loadPhoto } from './photo-store.js';
 
-const P = WholetoneProtocol;
 const $ = (id) => document.getElementById(id);
-const view = $('view'), marks = $('marks');
-
-// Which registry groups show for which segmenter.
-const METHOD_GROUPS = { meanshift: ['meanshift'], fh: ['fh'], slic: ['slic'], slico: ['slic'],
-  quickshift: ['quickshift'], regiongrowth: ['regiongrowth'] };
-const LIVE_GROUPS = ['energy', 'anneal', 'post', 'trace'];
+const view = $('view'),
+  marks = $('marks');
 
 const state = {
-  photo: null,        // {kind: 'bytes', bytes, name} | {kind: 'pixels', pixels, width, height, name}
-  values: {},         // parameters the user changed: {name: value}
-  fixes: [],          // [{x, y, value}]
+  photo: null, // {kind: 'bytes', bytes, name} | {kind: 'pixels', pixels, width, height, name}
+  values: {}, // parameters the user changed: {name: value}
+  fixes: [], // [{x, y, value}]
   view: 'result',
-  width: 0, height: 0,
+  width: 0,
+  height: 0,
   paused: false,
-  specs: null,
+  specs: null, // the registry: {version, params, presets}
 };
-const controls = new Map();   // name -> control
+const controls = new Map(); // name -> control
+const specOf = (name) => state.specs.params.find((p) => p.name === name);
 const chart = createEnergyChart(document.getElementById('chart'), document.getElementById('chart-legend'));
 const STORAGE_KEY = 'wholetone-settings';
-let pendingFixes = null;      // fixes from saved settings, applied once their photo is segmented
+let pendingFixes = null; // fixes from saved settings, applied once their photo is segmented
 
 function persist() {
   try {
     const abstractValues = abstractMode ? abstractMode.getValues() : null;
     localStorage.setItem(STORAGE_KEY, serialiseSettings(state, abstractValues));
     history.replaceState(null, '', hashFromValues(state.values, abstractValues));
-  } catch { /* storage may be full or disabled: settings still work in this page */ }
+  } catch {
+    /* storage may be full or disabled: settings still work in this page */
+  }
 }
 function setControls(values) {
   for (const [name, v] of Object.entries(values)) controls.get(name)?.set(v);
-  showMethodGroups();
+  showMethodParams();
 }
 // Applies a settings object all-or-nothing; returns false (with a message) if rejected.
 // report: how to tell the user (at start-up the message waits for the photo,
@@ -53,7 +65,7 @@ async function applySettings(parsed, source, report = showError) {
   try {
     await call('setParams', { values: parsed.values });
   } catch (err) {
-    report(`${source} rejected: ${err.message}; your current settings are unchanged.`);
+    if (!isCancelled(err)) report(`${source} rejected: ${err.message}; your current settings are unchanged.`);
     return false;
   }
   Object.assign(state.values, parsed.values);
@@ -61,89 +73,102 @@ async function applySettings(parsed, source, report = showError) {
   if (parsed.abstract) abstractMode.setValues(parsed.abstract.values);
   return true;
 }
-let worker = null, nextId = 1, pending = new Map(), restoring = false;
 
-function showError(message) {
-  if (message === CANCELLED) return;   // the user's own Cancel is not an error
+// An Error or a message; the user's own Cancel is not an error.
+function showError(what) {
+  if (isCancelled(what)) return;
   const el = $('error');
-  el.textContent = message;
+  el.textContent = what instanceof Error ? what.message : what;
   el.hidden = false;
 }
-function clearError() { $('error').hidden = true; }
-const status = (t) => { $('status').textContent = t; };
+function clearError() {
+  $('error').hidden = true;
+}
+const status = (t) => {
+  $('status').textContent = t;
+};
+const count = (name) => {
+  document.body.dataset[name] = String(Number(document.body.dataset[name] || 0) + 1);
+};
 
-// ---- worker -----------------------------------------------------------------
-function spawnWorker() {
-  worker = new Worker('worker/worker.js');
-  worker.onmessage = (e) => onMessage(e.data);
-  worker.onerror = (e) => {
-    e.preventDefault();
-    respawn(`the engine stopped (${e.message || 'crashed'})`);
-  };
-}
-function respawn(why) {
-  if (worker) worker.terminate();
-  for (const p of pending.values()) p.reject(new Error(why));
-  pending = new Map();
-  showError(`${why}; restarting it and restoring your work…`);
-  restoring = true;
-  spawnWorker();
-}
+// ---- the engine ------------------------------------------------------------
+// After a crash the client starts a new worker by itself (respawn), and
+// onReady restores photo, parameters, segmentation and fixes in it.
+const engine = createEngineClient({
+  workerUrl: new URL('../worker/worker.js', import.meta.url),
+  respawn: true,
+  onReady: (info, restart) => (restart ? restoreEngine() : startStudio(info)),
+  onProgress,
+  onFrame: drawFrame,
+  onAbstractProgress: (msg) =>
+    document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
+  onError: (err) => showError(`The optimiser stopped: ${err.message}`),
+  onCrash: (err) => {
+    if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);
+    status('The engine could not start.');
+    showError(`${err.message}. Reload the page to try again.`);
+  },
+});
+// Every request goes through here: long ones show Cancel, and finished
+// segmentations are counted (document.body.dataset.segmentations, for tests).
 function call(type, fields, transfer) {
-  const id = nextId++;
-  const promise = new Promise((resolve, reject) => {
-    pending.set(id, { resolve, reject, type });
-    worker.postMessage(P.request(type, id, fields), transfer || []);
-  });
+  const promise = engine.call(type, fields, transfer);
   if (LONG_CALLS.has(type)) watchLongCall(promise);
+  if (type === 'segment' || (type === 'restore' && fields.resegment))
+    promise.then(
+      () => count('segmentations'),
+      () => {},
+    );
   return promise;
 }
 
 // ---- cancel -------------------------------------------------------------------
 // Decoding, segmenting and exporting are single calls into the engine that
 // cannot be interrupted from inside (a 40-megapixel mean shift takes minutes).
-// Cancel therefore terminates the worker, which stops it at once, starts a
-// fresh one and restores the last state that worked: the previous photo (a
-// photo whose decoding was cancelled was never adopted) and, when a
-// segmentation was cancelled, the segmentation settings it last finished
-// with. The page's own thread never waits on the engine, so it stays usable.
+// Cancel therefore replaces the worker (engine.cancel(): terminated at once,
+// its pending calls reject with a CancelledError, a fresh one starts), and
+// onReady restores the last state that worked: the previous photo (a photo
+// whose decoding was cancelled was never adopted) and, when a segmentation
+// was cancelled, the segmentation settings it last finished with. The page's
+// own thread never waits on the engine, so it stays usable.
 const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export']);
-let longCalls = new Set(), cancelTimer = null;   // promises of long calls in flight
-const CANCELLED = 'cancelled by the user';
-class CancelledError extends Error {
-  constructor() { super(CANCELLED); this.cancelled = true; }
-}
-const isCancelled = (err) => err && err.cancelled === true;
+let longCalls = new Set(),
+  cancelTimer = null; // promises of long calls in flight
 function watchLongCall(promise) {
-  if (longCalls.size === 0) cancelTimer = setTimeout(() => { $('cancel').hidden = false; }, 250);
+  if (longCalls.size === 0)
+    cancelTimer = setTimeout(() => {
+      $('cancel').hidden = false;
+    }, 250);
   longCalls.add(promise);
   const done = () => {
-    if (longCalls.delete(promise) && longCalls.size === 0) { clearTimeout(cancelTimer); $('cancel').hidden = true; }
+    if (longCalls.delete(promise) && longCalls.size === 0) {
+      clearTimeout(cancelTimer);
+      $('cancel').hidden = true;
+    }
   };
   promise.then(done, done);
 }
 // A newly opened photo replaces the previous one (and its fixes) only once
 // its segmentation has finished; until then Cancel goes back to it.
 function keepPrevious() {
-  if (!state.previous) state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
+  if (!state.previous)
+    state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
 }
 function cancelWork() {
-  const segmenting = [...pending.values()].some((p) => p.type === 'segment');
-  worker.terminate();
-  for (const p of pending.values()) p.reject(new CancelledError());
-  pending = new Map();
+  const segmenting = engine.inFlight().includes('segment');
   longCalls = new Set();
   clearTimeout(cancelTimer);
   $('cancel').hidden = true;
+  engine.cancel();
   if (segmenting && state.segmentedWith) {
-    // Back to the segmentation settings that last finished (live groups kept).
+    // Back to the segmentation settings that last finished (the others are kept).
     for (const [name, c] of controls) {
-      if (LIVE_GROUPS.includes(c.spec.group)) continue;
+      if (!resegments(c.spec)) continue;
       if (name in state.segmentedWith) state.values[name] = state.segmentedWith[name];
       else delete state.values[name];
       c.set(name in state.values ? state.values[name] : c.spec.default);
     }
-    showMethodGroups();
+    showMethodParams();
     persist();
   }
   if (state.previous) {
@@ -154,116 +179,120 @@ function cancelWork() {
     updateFixCount();
   }
   status('Cancelled; restoring the previous state…');
-  document.body.dataset.cancels = String(Number(document.body.dataset.cancels || 0) + 1);
-  restoring = true;
-  spawnWorker();
+  count('cancels');
 }
 $('cancel').addEventListener('click', cancelWork);
-function onMessage(msg) {
-  if (msg.type === 'ready') return onReady(msg);
-  if (msg.type === 'progress') return onProgress(msg);
-  if (msg.type === 'abstractProgress')
-    return document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg }));
-  if (msg.type === 'frame' && msg.id === 0) return drawFrame(msg);
-  if (msg.type === 'error' && (msg.fatal || msg.id === 0)) {
-    const p = pending.get(msg.id);
-    if (p) { pending.delete(msg.id); p.reject(new Error(msg.message)); }
-    return respawn(`the engine crashed (${msg.message})`);
-  }
-  const p = pending.get(msg.id);
-  if (!p) return;
-  pending.delete(msg.id);
-  if (msg.type === 'error') p.reject(new Error(msg.message));
-  else p.resolve(msg);
-}
 
 // ---- controls -----------------------------------------------------------------
+// Built from the registry: each parameter's group says where its control
+// sits; its `apply` what a change does and the note it shows; its `methods`
+// when it shows. The abstraction mode builds its own (abstract-mode.js).
 function buildControls(specs) {
-  const byGroup = (g) => specs.params.filter((s) => s.group === g);
-  const seg = $('segment-controls');
-  const add = (parent, spec, before) => {
-    const c = createControl(spec, onParamChange);
+  const shown = specs.params.filter((s) => shownInStudio(s) && s.apply !== 'abstraction');
+  const add = (parent, spec, before = null) => {
+    const c = createControl(spec, onParamChange, { note: APPLY_NOTES[spec.apply] });
     controls.set(spec.name, c);
-    parent.insertBefore(c.element, before || null);
-    return c;
+    parent.insertBefore(c.element, before);
   };
-  add(seg, specs.params.find((s) => s.name === 'method'));
-  for (const groups of new Set(Object.values(METHOD_GROUPS).flat()))
-    byGroup(groups).forEach((s) => add(seg, s));
-  const energy = $('energy-controls');
-  byGroup('energy').forEach((s) => add(energy, s));
+  const details = (parent, summary) => {
+    const d = document.createElement('details');
+    const s = document.createElement('summary');
+    s.textContent = summary;
+    d.append(s);
+    parent.append(d);
+    return d;
+  };
+  // Photo: the parameters that apply to the next photo (decoding limits).
+  const limits = details($('photo-controls'), 'Limits');
+  shown.filter(nextPhoto).forEach((s) => add(limits, s));
+  // Segmentation: the segmenter, each segmenter's own parameters (shown while
+  // it is chosen), then the rest that re-segments.
+  const seg = $('segment-controls');
+  const method = shown.find((s) => s.name === 'method');
+  add(seg, method);
+  shown.filter((s) => s.methods.length > 0).forEach((s) => add(seg, s));
+  const segMore = details(seg, 'Advanced');
+  shown
+    .filter((s) => resegments(s) && s.methods.length === 0 && s !== method)
+    .forEach((s) => add(segMore, s));
+  // Style, optimiser, post-processing, vector options.
+  shown.filter((s) => s.group === 'energy').forEach((s) => add($('energy-controls'), s));
   const anneal = $('anneal-controls');
   const basic = ['subgraph', 'seed'];
-  const details = document.createElement('details');
-  details.innerHTML = '<summary>Advanced</summary>';
-  byGroup('anneal').forEach((s) => add(basic.includes(s.name) ? anneal : details, s,
-    basic.includes(s.name) ? anneal.querySelector('.buttons') : null));
-  anneal.append(details);
-  byGroup('post').forEach((s) => add($('post-controls'), s));
-  byGroup('trace').forEach((s) => add($('trace-controls'), s));
-  for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
-  showMethodGroups();
-}
-function showMethodGroups() {
-  const method = controls.get('method').get();
-  const show = METHOD_GROUPS[method] || [];
-  for (const [, c] of controls) {
-    const g = c.spec.group;
-    if (Object.values(METHOD_GROUPS).flat().includes(g)) c.element.hidden = !show.includes(g);
+  const annealMore = details(anneal, 'Advanced');
+  for (const s of shown.filter((p) => p.group === 'anneal')) {
+    if (basic.includes(s.name)) add(anneal, s, anneal.querySelector('.buttons'));
+    else add(annealMore, s);
   }
+  shown.filter((s) => s.group === 'post').forEach((s) => add($('post-controls'), s));
+  shown.filter((s) => s.group === 'trace').forEach((s) => add($('trace-controls'), s));
+  for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
+  showMethodParams();
+}
+function showMethodParams() {
+  const method = controls.get('method').get();
+  for (const [, c] of controls) c.element.hidden = !belongsToMethod(c.spec, method);
 }
 
-let liveTimer = null, liveBatch = {};
+// A change, by the parameter's `apply`: live, restart and picture ones go
+// to the engine at once (slider motion coalesced into one message per
+// animation frame) and the optimisation goes on without a new segmentation;
+// segment ones re-segment once the control is let go (debounced); load ones
+// wait for the next photo.
+let sendTimer = null,
+  sendBatch = {};
 let segTimer = null;
-let gestureOpen = false;     // a slider drag is one undo step
+let gestureOpen = false; // a slider drag is one undo step
 function onParamChange(name, value, committed) {
   const spec = controls.get(name).spec;
   if (!gestureOpen) timeline.record();
   gestureOpen = !committed;
-  if (name === 'method') showMethodGroups();
-  if (LIVE_GROUPS.includes(spec.group)) {
-    // Live: coalesce slider motion into one message per animation frame.
-    liveBatch[name] = value;
-    if (!liveTimer) liveTimer = requestAnimationFrame(flushLive);
-  } else if (committed) {
+  if (name === 'method') showMethodParams();
+  if (sendsAtOnce(spec)) {
+    sendBatch[name] = value;
+    if (!sendTimer) sendTimer = requestAnimationFrame(sendNow);
+  } else if (committed && resegments(spec)) {
     clearTimeout(segTimer);
     const batch = { [name]: value };
     segTimer = setTimeout(() => applyAndSegment(batch), 200);
+  } else if (committed && nextPhoto(spec)) {
+    applyForNextPhoto(spec, value);
   }
 }
-async function flushLive() {
-  liveTimer = null;
-  const batch = liveBatch;
-  liveBatch = {};
+async function sendNow() {
+  sendTimer = null;
+  const batch = sendBatch;
+  sendBatch = {};
+  if (await applyValues(batch)) document.body.dataset.lastChange = String(performance.now());
+}
+// setParams, all or nothing: on success the values become the state, on a
+// refusal the controls go back and the engine's message is shown.
+async function applyValues(batch) {
   try {
     await call('setParams', { values: batch });
-    Object.assign(state.values, batch);
-    clearError();
-    persist();
-    document.body.dataset.lastChange = String(performance.now());
   } catch (err) {
-    showError(err.message);
+    showError(err);
     revertControls(batch);
+    return false;
   }
+  Object.assign(state.values, batch);
+  clearError();
+  persist();
+  return true;
 }
 function revertControls(batch) {
   for (const name of Object.keys(batch)) {
     const spec = controls.get(name).spec;
     controls.get(name).set(name in state.values ? state.values[name] : spec.default);
   }
+  showMethodParams();
 }
 async function applyAndSegment(batch) {
-  try {
-    await call('setParams', { values: batch });
-    Object.assign(state.values, batch);
-    clearError();
-    persist();
-  } catch (err) {
-    showError(err.message);
-    revertControls(batch);
-    return;
-  }
-  if (state.photo) segment();
+  if ((await applyValues(batch)) && state.photo) segment();
+}
+async function applyForNextPhoto(spec, value) {
+  if (await applyValues({ [spec.name]: value }))
+    status(`${spec.label}: ${value}; it applies to the next photo you open.`);
 }
 
 // ---- photo, segmentation, frames ------------------------------------------------
@@ -287,15 +316,21 @@ async function openBytes(bytes, name, restored) {
 }
 function offerDownscale(bytes, name) {
   const maxPixels = state.values['max-pixels'] ?? controls.get('max-pixels')?.spec.default ?? 40e6;
-  $('downscale-text').textContent = `${name} is larger than the engine's limit of ${(maxPixels / 1e6).toFixed(0)} megapixels.`;
+  $('downscale-text').textContent =
+    `${name} is larger than the engine's limit of ${(maxPixels / 1e6).toFixed(0)} megapixels.`;
   $('downscale-offer').hidden = false;
   $('downscale').onclick = async () => {
     $('downscale-offer').hidden = true;
     try {
       const bitmap = await createImageBitmap(new Blob([bytes]));
       const s = Math.sqrt(maxPixels / (bitmap.width * bitmap.height)) * 0.999;
-      const w = Math.max(1, Math.floor(bitmap.width * s)), h = Math.max(1, Math.floor(bitmap.height * s));
-      const small = await createImageBitmap(bitmap, { resizeWidth: w, resizeHeight: h, resizeQuality: 'high' });
+      const w = Math.max(1, Math.floor(bitmap.width * s)),
+        h = Math.max(1, Math.floor(bitmap.height * s));
+      const small = await createImageBitmap(bitmap, {
+        resizeWidth: w,
+        resizeHeight: h,
+        resizeQuality: 'high',
+      });
       const c = new OffscreenCanvas(w, h);
       const ctx = c.getContext('2d');
       ctx.drawImage(small, 0, 0);
@@ -305,7 +340,7 @@ function offerDownscale(bytes, name) {
       state.photo = { kind: 'pixels', pixels, width: w, height: h, name };
       await afterLoad(loaded, `${name} (downscaled to ${w}×${h})`);
     } catch (err) {
-      showError(`${name}: ${err.message}`);
+      if (!isCancelled(err)) showError(`${name}: ${err.message}`);
     }
   };
 }
@@ -321,7 +356,7 @@ async function afterLoad(loaded, name) {
   if (state.view === 'original') drawFrame(Object.assign({ view: 'original' }, loaded));
   status(`${name}: ${loaded.width}×${loaded.height}. Segmenting…`);
   segment();
-  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded }));  // viewport, abstraction
+  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded })); // viewport, abstraction
 }
 async function segment() {
   const t0 = performance.now();
@@ -330,34 +365,42 @@ async function segment() {
     chart.reset();
     const r = await call('segment', {});
     status(`${r.regions} regions (${r.ms.toFixed(0)} ms). Optimising…`);
-    if (pendingFixes && pendingFixes.photo && pendingFixes.photo.name === state.photo?.name &&
-        pendingFixes.photo.width === state.width && pendingFixes.photo.height === state.height) {
+    if (
+      pendingFixes &&
+      pendingFixes.photo &&
+      pendingFixes.photo.name === state.photo?.name &&
+      pendingFixes.photo.width === state.width &&
+      pendingFixes.photo.height === state.height
+    ) {
       const fixes = pendingFixes.fixes;
       pendingFixes = null;
       for (const f of fixes) await fixAt(f.x, f.y, f.value);
     }
     pendingFixes = null;
     state.segmentedWith = Object.assign({}, state.values);
-    state.previous = null;   // the new photo is adopted
+    failedRestores = 0; // this photo segments: worth restoring after a crash
+    state.previous = null; // the new photo is adopted
     adoptPhoto();
     document.body.dataset.regions = r.regions;
     document.body.dataset.segmentMs = (performance.now() - t0).toFixed(1);
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
   } catch (err) {
     if (isCancelled(err)) return;
-    showError(err.message);
+    showError(err);
     document.body.dataset.state = 'error';
   }
 }
 function drawFrame(msg) {
   if (msg.view !== state.view) return;
-  if (msg.view === 'result' && app.resultOverride) msg = app.resultOverride;  // abstraction mode
+  if (msg.view === 'result' && app.resultOverride) msg = app.resultOverride; // abstraction mode
   if (view.width !== msg.width || view.height !== msg.height) {
     view.width = marks.width = msg.width;
     view.height = marks.height = msg.height;
     drawMarks();
   }
-  view.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(msg.pixels), msg.width, msg.height), 0, 0);
+  view
+    .getContext('2d')
+    .putImageData(new ImageData(new Uint8ClampedArray(msg.pixels), msg.width, msg.height), 0, 0);
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
   document.body.dataset.lastFrame = String(performance.now());
 }
@@ -365,20 +408,29 @@ function onProgress(p) {
   chart.add(p);
   document.body.dataset.chartPoints = String(chart.length);
   const e = p.best;
-  const phase = p.done ? 'converged' : p.running ? (p.phase === 'polish' ? 'polishing' : 'annealing') : 'paused';
-  status(`T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
-    `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
-    ` · ${p.steps} steps · ${phase}`);
+  const phase = p.done
+    ? 'converged'
+    : p.running
+      ? p.phase === 'polish'
+        ? 'polishing'
+        : 'annealing'
+      : 'paused';
+  status(
+    `T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
+      `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
+      ` · ${p.steps} steps · ${phase}`,
+  );
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
-  document.body.dataset.progress = String(Number(document.body.dataset.progress || 0) + 1);
-  if (restoring && p.done) restoring = false;
+  count('progress');
 }
 
 // ---- fixes ------------------------------------------------------------------------
 function imagePoint(ev) {
   const r = view.getBoundingClientRect();
-  return { x: Math.floor(((ev.clientX - r.left) / r.width) * view.width),
-    y: Math.floor(((ev.clientY - r.top) / r.height) * view.height) };
+  return {
+    x: Math.floor(((ev.clientX - r.left) / r.width) * view.width),
+    y: Math.floor(((ev.clientY - r.top) / r.height) * view.height),
+  };
 }
 async function fixAt(x, y, value) {
   try {
@@ -389,7 +441,7 @@ async function fixAt(x, y, value) {
     clearError();
     persist();
   } catch (err) {
-    showError(err.message);
+    showError(err);
   }
 }
 function drawMarks() {
@@ -408,41 +460,68 @@ function drawMarks() {
 }
 function updateFixCount() {
   const n = state.fixes.length;
-  $('fix-count').textContent = n ? `${n} fixed region${n > 1 ? 's' : ''} (marked with red rings).` : 'No fixed regions.';
+  $('fix-count').textContent = n
+    ? `${n} fixed region${n > 1 ? 's' : ''} (marked with red rings).`
+    : 'No fixed regions.';
 }
 
 // ---- wiring -------------------------------------------------------------------------
-async function onReady(msg) {
-  if (!state.specs) {
-    state.specs = msg.params;
-    buildControls(msg.params);
-    abstractMode.build(msg.params);
-    status(`Engine ${msg.version} ready.`);
-    // Restore: parameters from a link's #settings= first, else from what this
-    // browser kept; fixes (which belong to a photo) from what this browser kept.
-    let stored = null, linked = null;
-    try {
-      const text = localStorage.getItem(STORAGE_KEY);
-      if (text) stored = parseSettings(text, msg.params);
-    } catch (err) { startupNotes.push(`The saved settings were ignored: ${err.message}.`); }
-    try {
-      const text = textFromHash(location.hash);
-      if (text) linked = parseSettings(text, msg.params);
-    } catch (err) { startupNotes.push(`${err.message}; using the saved settings or the defaults.`); }
-    const chosen = linked || stored;
-    if (chosen && await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings',
-      (m) => startupNotes.push(m)))
-      if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
-    pendingFeatures = readStoredFeatures();
-    if (!(await openStoredPhoto())) await openUrl($('sample').value);
-    showStartupNotes();
+// The first worker is up: build the controls from its registry, apply the
+// saved settings and open the stored photo (or the sample).
+async function startStudio(info) {
+  state.specs = info;
+  buildControls(info);
+  abstractMode.build(info);
+  status(`Engine ${info.version} ready.`);
+  // Restore: parameters from a link's #settings= first, else from what this
+  // browser kept; fixes (which belong to a photo) from what this browser kept.
+  let stored = null,
+    linked = null;
+  try {
+    const text = localStorage.getItem(STORAGE_KEY);
+    if (text) stored = parseSettings(text, info);
+  } catch (err) {
+    startupNotes.push(`The saved settings were ignored: ${err.message}.`);
+  }
+  try {
+    const text = textFromHash(location.hash);
+    if (text) linked = parseSettings(text, info);
+  } catch (err) {
+    startupNotes.push(`${err.message}; using the saved settings or the defaults.`);
+  }
+  const chosen = linked || stored;
+  if (
+    chosen &&
+    (await applySettings(chosen, linked ? 'the settings in the link' : 'the saved settings', (m) =>
+      startupNotes.push(m),
+    ))
+  )
+    if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
+  pendingFeatures = readStoredFeatures();
+  if (!(await openStoredPhoto())) await openUrl($('sample').value);
+  showStartupNotes();
+}
+// A new worker after a crash or a cancel: restore photo, parameters,
+// segmentation and fixes (state holds what last worked).
+// A photo that crashes the engine every time would restart it forever: after
+// two restores in a row that failed, the new engine is left empty.
+let failedRestores = 0;
+async function restoreEngine() {
+  if (failedRestores >= 2) {
+    status('The engine was restarted without your photo.');
+    showError('Restoring your work failed twice (the engine crashed again); open a photo to go on.');
+    document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { failed: true } }));
     return;
   }
-  // A respawned worker: restore photo, parameters, segmentation and fixes.
   try {
-    let restored = null;  // the photo as the new worker decoded it
+    let restored = null; // the photo as the new worker decoded it
     if (state.photo?.kind === 'bytes') restored = await call('load', { bytes: state.photo.bytes.slice(0) });
-    else if (state.photo) restored = await call('setImage', { pixels: state.photo.pixels.slice(0), width: state.photo.width, height: state.photo.height });
+    else if (state.photo)
+      restored = await call('setImage', {
+        pixels: state.photo.pixels.slice(0),
+        width: state.photo.width,
+        height: state.photo.height,
+      });
     await call('setParams', { values: state.values });
     if (state.photo) {
       if (painter.hasFeatures()) await pushFeatures();
@@ -450,11 +529,14 @@ async function onReady(msg) {
       for (const f of state.fixes) await call('fix', f);
       if (state.view !== 'result') drawFrame(await call('view', { view: state.view }));
     }
+    failedRestores = 0;
     clearError();
     status('The engine was restarted; your work is restored.');
-    document.body.dataset.respawns = String(Number(document.body.dataset.respawns || 0) + 1);
+    count('respawns');
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { photo: restored } }));
   } catch (err) {
+    if (isCancelled(err)) return; // cancelled meanwhile: the next worker restores
+    ++failedRestores;
     showError(`could not restore after a restart: ${err.message}`);
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { failed: true } }));
   }
@@ -484,7 +566,10 @@ async function openFile(file) {
 $('sample').addEventListener('change', (e) => openUrl(e.target.value));
 $('file').addEventListener('change', (e) => openFile(e.target.files[0]));
 const drop = $('drop');
-drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('dragging'); });
+drop.addEventListener('dragover', (e) => {
+  e.preventDefault();
+  drop.classList.add('dragging');
+});
 drop.addEventListener('dragleave', () => drop.classList.remove('dragging'));
 drop.addEventListener('drop', (e) => {
   e.preventDefault();
@@ -517,12 +602,18 @@ $('clear-fixes').addEventListener('click', async () => {
     drawMarks();
     updateFixCount();
     persist();
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err);
+  }
 });
 $('pause').addEventListener('click', async () => {
   state.paused = !state.paused;
   $('pause').textContent = state.paused ? 'Resume' : 'Pause';
-  try { await call(state.paused ? 'pause' : 'anneal', {}); } catch (err) { showError(err.message); }
+  try {
+    await call(state.paused ? 'pause' : 'anneal', {});
+  } catch (err) {
+    showError(err);
+  }
 });
 $('restart').addEventListener('click', async () => {
   timeline.record();
@@ -532,7 +623,11 @@ $('restart').addEventListener('click', async () => {
   state.values.seed = seed;
   state.paused = false;
   $('pause').textContent = 'Pause';
-  try { await call('restart', { seed }); } catch (err) { showError(err.message); }
+  try {
+    await call('restart', { seed });
+  } catch (err) {
+    showError(err);
+  }
 });
 $('preset').addEventListener('change', async (e) => {
   const name = e.target.value;
@@ -541,37 +636,48 @@ $('preset').addEventListener('change', async (e) => {
   timeline.record();
   try {
     await call('preset', { name });
-    // Mirror the preset on the sliders: its values, and defaults for the rest of its groups.
-    for (const [pname, c] of controls) {
-      if (c.spec.group !== 'energy' && c.spec.group !== 'post') continue;
-      const v = pname in preset.values ? preset.values[pname] : c.spec.default;
-      c.set(v);
-      state.values[pname] = v;
+    // The registry lists every value a preset sets: the sliders show exactly those.
+    for (const [pname, v] of Object.entries(preset.values)) {
+      controls.get(pname)?.set(v);
+      state.values[pname] = enumText(specOf(pname), v);
     }
     clearError();
     persist();
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err);
+  }
 });
 for (const r of document.querySelectorAll('input[name=view]')) {
   r.addEventListener('change', async () => {
     state.view = r.value;
-    try { drawFrame(await call('view', { view: r.value })); } catch (err) { showError(err.message); }
+    try {
+      drawFrame(await call('view', { view: r.value }));
+    } catch (err) {
+      showError(err);
+    }
   });
 }
 $('export-png').addEventListener('click', async () => {
   try {
     const r = await call('export', { format: 'png' });
     download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-wholetone.png`);
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err);
+  }
 });
 $('export-svg').addEventListener('click', async () => {
   try {
     const r = await call('export', { format: 'svg' });
     download(new Blob([r.text], { type: r.mime }), `${baseName()}-wholetone.svg`);
-  } catch (err) { showError(err.message); }
+  } catch (err) {
+    showError(err);
+  }
 });
 $('export-settings').addEventListener('click', () => {
-  download(new Blob([settingsFileText()], { type: 'application/json' }), `${baseName()}-wholetone-settings.json`);
+  download(
+    new Blob([settingsFileText()], { type: 'application/json' }),
+    `${baseName()}-wholetone-settings.json`,
+  );
 });
 $('import-settings').addEventListener('change', async (e) => {
   const f = e.target.files[0];
@@ -600,13 +706,18 @@ $('import-settings').addEventListener('change', async (e) => {
   persist();
 });
 $('reset').addEventListener('click', async () => {
+  // The optimiser, energy and picture parameters (registry.js resetByDefaults).
   const values = {};
-  for (const [name, c] of controls)
-    if (['energy', 'post', 'anneal', 'trace'].includes(c.spec.group)) values[name] = c.spec.type === 'enum' ? c.spec.choices[c.spec.default] : c.spec.default;
+  for (const [name, c] of controls) if (resetByDefaults(c.spec)) values[name] = defaultValue(c.spec);
   timeline.record();
-  if (await applySettings({ values }, 'the defaults')) { clearError(); persist(); }
+  if (await applySettings({ values }, 'the defaults')) {
+    clearError();
+    persist();
+  }
 });
-function baseName() { return (state.photo?.name || 'image').replace(/\.[^.]+$/, ''); }
+function baseName() {
+  return (state.photo?.name || 'image').replace(/\.[^.]+$/, '');
+}
 function download(blob, name) {
   const a = document.createElement('a');
   a.href = URL.createObjectURL(blob);
@@ -620,7 +731,17 @@ function download(blob, name) {
 // ---- views (zoom, pan, split, background) and region abstraction ------------------
 // What the two modules may use; resultOverride (set by the abstraction mode)
 // replaces the thresholding result in the result view.
-const app = { call, state, showError, clearError, drawFrame, download, baseName, cancelWork, resultOverride: null };
+const app = {
+  call,
+  state,
+  showError,
+  clearError,
+  drawFrame,
+  download,
+  baseName,
+  cancelWork,
+  resultOverride: null,
+};
 const viewport = initViewport();
 const abstractMode = initAbstractMode(app);
 app.onAbstractChange = () => persist();
@@ -628,22 +749,34 @@ app.onAbstractChange = () => persist();
 // Painting lives in features.js (on the overlay, in the page); the label map
 // goes to the worker when a stroke ends, then the photo is re-segmented.
 const FEATURES_KEY = 'wholetone-features';
-let pendingFeatures = null;   // {rle, photo} from localStorage, for the photo it belongs to
-const startupNotes = [];      // messages about stored values that were ignored
+let pendingFeatures = null; // {rle, photo} from localStorage, for the photo it belongs to
+const startupNotes = []; // messages about stored values that were ignored
 let featureTimer = null;
 const painter = createFeaturePainter({
-  overlay: $('feature-overlay'), target: view, toImage: imagePoint,
-  onStrokeStart: () => { clearTimeout(featureTimer); timeline.record(); },
-  onStrokeEnd: () => { clearTimeout(featureTimer); featureTimer = setTimeout(featuresChanged, 250); },
+  overlay: $('feature-overlay'),
+  target: view,
+  toImage: imagePoint,
+  onStrokeStart: () => {
+    clearTimeout(featureTimer);
+    timeline.record();
+  },
+  onStrokeEnd: () => {
+    clearTimeout(featureTimer);
+    featureTimer = setTimeout(featuresChanged, 250);
+  },
 });
 // The viewport lays every picture canvas out by its size: tell it when the overlay's changes.
-new MutationObserver(() => viewport.layout())
-  .observe($('feature-overlay'), { attributes: true, attributeFilter: ['width', 'height'] });
+new MutationObserver(() => viewport.layout()).observe($('feature-overlay'), {
+  attributes: true,
+  attributeFilter: ['width', 'height'],
+});
 async function pushFeatures() {
   const m = painter.map();
   if (m) {
     const copy = m.slice();
-    await call('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [copy.buffer]);
+    await call('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [
+      copy.buffer,
+    ]);
   } else {
     await call('clearFeatures', {});
   }
@@ -653,7 +786,7 @@ async function featuresChanged() {
   try {
     await pushFeatures();
   } catch (err) {
-    showError(err.message);
+    showError(err);
     return;
   }
   persistFeatures();
@@ -663,27 +796,52 @@ async function featuresChanged() {
 function updateFeatureCount() {
   const n = painter.count();
   $('feature-count').textContent = painter.hasFeatures()
-    ? `${n} feature${n === 1 ? '' : 's'}; regions are split along their boundaries.` : 'No features.';
+    ? `${n} feature${n === 1 ? '' : 's'}; regions are split along their boundaries.`
+    : 'No features.';
   document.body.dataset.features = String(n);
 }
-function persistFeatures(photo = { name: state.photo?.name ?? '', width: state.width, height: state.height }) {
+function persistFeatures(
+  photo = { name: state.photo?.name ?? '', width: state.width, height: state.height },
+) {
   try {
     const snap = painter.snapshot();
     if (!snap) localStorage.removeItem(FEATURES_KEY);
-    else localStorage.setItem(FEATURES_KEY, JSON.stringify({ format: 'wholetone-features', version: 1, photo,
-      width: snap.width, height: snap.height, runs: snap.runs }));
-  } catch { /* storage full or disabled: the features still work in this page */ }
+    else
+      localStorage.setItem(
+        FEATURES_KEY,
+        JSON.stringify({
+          format: 'wholetone-features',
+          version: 1,
+          photo,
+          width: snap.width,
+          height: snap.height,
+          runs: snap.runs,
+        }),
+      );
+  } catch {
+    /* storage full or disabled: the features still work in this page */
+  }
 }
 function readStoredFeatures() {
   try {
     const text = localStorage.getItem(FEATURES_KEY);
     if (!text) return null;
     let obj;
-    try { obj = JSON.parse(text); } catch (e) { throw new Error(`malformed JSON (${e.message})`); }
+    try {
+      obj = JSON.parse(text);
+    } catch (e) {
+      throw new Error(`malformed JSON (${e.message})`);
+    }
     if (!obj || obj.format !== 'wholetone-features' || obj.version !== 1)
       throw new Error('expected format "wholetone-features" version 1');
-    const photo = obj.photo && typeof obj.photo === 'object'
-      ? { name: String(obj.photo.name ?? ''), width: Number(obj.photo.width) | 0, height: Number(obj.photo.height) | 0 } : null;
+    const photo =
+      obj.photo && typeof obj.photo === 'object'
+        ? {
+            name: String(obj.photo.name ?? ''),
+            width: Number(obj.photo.width) | 0,
+            height: Number(obj.photo.height) | 0,
+          }
+        : null;
     return { rle: checkRle(obj), photo };
   } catch (err) {
     startupNotes.push(`The saved features were ignored: ${err.message}.`);
@@ -698,8 +856,15 @@ async function featuresForNewPhoto() {
   timeline.clear();
   const p = pendingFeatures;
   pendingFeatures = null;
-  if (p && p.photo && p.photo.name === state.photo?.name && p.photo.width === state.width &&
-      p.photo.height === state.height && p.rle.width === state.width && p.rle.height === state.height) {
+  if (
+    p &&
+    p.photo &&
+    p.photo.name === state.photo?.name &&
+    p.photo.width === state.width &&
+    p.photo.height === state.height &&
+    p.rle.width === state.width &&
+    p.rle.height === state.height
+  ) {
     painter.restore(p.rle);
     try {
       await pushFeatures();
@@ -753,7 +918,7 @@ async function openStoredPhoto() {
     rec = await loadPhoto();
   } catch (err) {
     startupNotes.push(`The stored photo was ignored (${err.message}); showing the sample.`);
-    return seq !== openSeq;   // the user opened a photo meanwhile: no sample
+    return seq !== openSeq; // the user opened a photo meanwhile: no sample
   }
   if (seq !== openSeq) return true;
   if (!rec) return false;
@@ -761,11 +926,17 @@ async function openStoredPhoto() {
     if (await openBytes(rec.bytes, rec.name, true)) return true;
   } else {
     try {
-      const loaded = await call('setImage', { pixels: rec.pixels.slice(0), width: rec.width, height: rec.height });
+      const loaded = await call('setImage', {
+        pixels: rec.pixels.slice(0),
+        width: rec.width,
+        height: rec.height,
+      });
       state.photo = storedPhoto = rec;
       await afterLoad(loaded, rec.name);
       return true;
-    } catch { /* fall through to the sample */ }
+    } catch {
+      /* fall through to the sample */
+    }
   }
   startupNotes.push(`The stored photo ${rec.name} could not be opened; showing the sample.`);
   return false;
@@ -787,7 +958,8 @@ SWATCHES.forEach((colour, i) => {
     painter.setBrush(i + 1);
     painter.setEraser(false);
     $('eraser').checked = false;
-    for (const o of document.querySelectorAll('.feature-swatch')) o.setAttribute('aria-pressed', o === b ? 'true' : 'false');
+    for (const o of document.querySelectorAll('.feature-swatch'))
+      o.setAttribute('aria-pressed', o === b ? 'true' : 'false');
   });
   $('feature-swatches').append(b);
 });
@@ -816,7 +988,7 @@ $('feature-file').addEventListener('change', async (e) => {
     timeline.record(before);
     painter.setMap(new Int32Array(r.values), r.width, r.height);
   } catch (err) {
-    showError(`${f.name}: ${err.message}; the features are unchanged.`);
+    if (!isCancelled(err)) showError(`${f.name}: ${err.message}; the features are unchanged.`);
     return;
   }
   clearError();
@@ -827,12 +999,17 @@ $('feature-file').addEventListener('change', async (e) => {
 
 // Undo/redo (history.js): snapshots of {values, fixes, features, assignment}.
 function captureState() {
-  const snap = { photo: state.photo, values: { ...state.values }, fixes: state.fixes.map((f) => ({ ...f })),
-    features: painter.snapshot() };
-  return call('snapshot', {}).then((r) => ({ ...snap, assignment: r.assignment }),
-    () => ({ ...snap, assignment: null }));
+  const snap = {
+    photo: state.photo,
+    values: { ...state.values },
+    fixes: state.fixes.map((f) => ({ ...f })),
+    features: painter.snapshot(),
+  };
+  return call('snapshot', {}).then(
+    (r) => ({ ...snap, assignment: r.assignment }),
+    () => ({ ...snap, assignment: null }),
+  );
 }
-const enumText = (spec, v) => (spec.type === 'enum' && typeof v === 'number' ? spec.choices[v] : v);
 async function restoreState(s) {
   if (!s || s.photo !== state.photo) return;
   clearTimeout(featureTimer);
@@ -846,15 +1023,20 @@ async function restoreState(s) {
     const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
     if (want === have) continue;
     diff[name] = want;
-    if (!LIVE_GROUPS.includes(c.spec.group)) resegment = true;
+    if (resegments(c.spec)) resegment = true;
   }
   const featuresDiffer = s.features !== painter.snapshot();
   // The worker keeps the assignment buffer of a snapshot: send a copy.
-  const fields = { values: diff, fixes: s.fixes, resegment: resegment || featuresDiffer,
-    assignment: s.assignment ? s.assignment.slice(0) : null };
+  const fields = {
+    values: diff,
+    fixes: s.fixes,
+    resegment: resegment || featuresDiffer,
+    assignment: s.assignment ? s.assignment.slice(0) : null,
+  };
   if (featuresDiffer) {
     fields.features = s.features
-      ? { values: decodeRle(s.features).buffer, width: s.features.width, height: s.features.height } : null;
+      ? { values: decodeRle(s.features).buffer, width: s.features.width, height: s.features.height }
+      : null;
   }
   if (fields.resegment) chart.reset();
   const r = await call('restore', fields);
@@ -871,15 +1053,23 @@ async function restoreState(s) {
   persistFeatures();
   document.body.dataset.restores = String(Number(document.body.dataset.restores || 0) + 1);
 }
-const timeline = createHistory({ capture: captureState, restore: restoreState, limit: 50, onChange: () => {
-  $('undo').disabled = !timeline.canUndo();
-  $('redo').disabled = !timeline.canRedo();
-  document.body.dataset.undoDepth = String(timeline.depth());
-} });
+const timeline = createHistory({
+  capture: captureState,
+  restore: restoreState,
+  limit: 50,
+  onChange: () => {
+    $('undo').disabled = !timeline.canUndo();
+    $('redo').disabled = !timeline.canRedo();
+    document.body.dataset.undoDepth = String(timeline.depth());
+  },
+});
 function runHistory(kind) {
-  timeline[kind]().then((done) => {
-    if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
-  }, (err) => showError(`${kind} failed: ${err.message}`));
+  timeline[kind]().then(
+    (done) => {
+      if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
+    },
+    (err) => !isCancelled(err) && showError(`${kind} failed: ${err.message}`),
+  );
 }
 $('undo').addEventListener('click', () => runHistory('undo'));
 $('redo').addEventListener('click', () => runHistory('redo'));
@@ -888,11 +1078,15 @@ document.addEventListener('keydown', (ev) => {
   const k = ev.key.toLowerCase();
   if (k !== 'z' && k !== 'y') return;
   const t = ev.target;
-  if (t && (t.tagName === 'TEXTAREA' || (t.tagName === 'INPUT' && ['text', 'search', 'url', 'email'].includes(t.type)))) return;
+  if (
+    t &&
+    (t.tagName === 'TEXTAREA' ||
+      (t.tagName === 'INPUT' && ['text', 'search', 'url', 'email'].includes(t.type)))
+  )
+    return;
   ev.preventDefault();
   runHistory(k === 'y' || ev.shiftKey ? 'redo' : 'undo');
 });
 
-spawnWorker();
 // Diagnostics for tests: make the engine trap, as a crash would.
 window.wholetoneSelfTest = () => call('selfTest', { kind: 'trap' }).catch(() => {});

@@ -13,10 +13,17 @@
 // boolean attribute means 1). Parameters not given are the engine's defaults,
 // a preset's values sit between the defaults and the attributes, so the
 // picture depends only on the attributes. Changing any of them re-renders
-// (a run in progress is abandoned).
+// (a run in progress is abandoned), doing only what the change needs, as
+// each parameter's registry entry (`apply`) says: a new photo or a 'load'
+// parameter (max-pixels) loads the photo again; a 'segment' parameter
+// re-segments; a 'live' or 'restart' parameter starts a fresh optimisation
+// from the seed on the same segmentation (never a reheat of the old run,
+// whose result would depend on the order of the changes); a 'picture'
+// parameter only redraws.
 //
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
-// regions, progress}} after each render; 'wholetone-error' {detail:
+// regions, progress, segmented}} after each render (segmented: whether this
+// render segmented the photo anew); 'wholetone-error' {detail:
 // {message, error}} when the engine refuses the photo or a parameter - the
 // message is also shown as text inside the element, and the previous picture
 // stays. The element's `state` attribute is one of empty (no src), loading,
@@ -31,7 +38,8 @@ const OWN_ATTRIBUTES = new Set(['state']);
 
 let sheet = null;
 function styles() {
-  if (sheet || typeof CSSStyleSheet === 'undefined' || !('replaceSync' in CSSStyleSheet.prototype)) return sheet;
+  if (sheet || typeof CSSStyleSheet === 'undefined' || !('replaceSync' in CSSStyleSheet.prototype))
+    return sheet;
   sheet = new CSSStyleSheet();
   sheet.replaceSync(`
     :host { display: inline-block; max-width: 100%; vertical-align: top; }
@@ -62,13 +70,13 @@ export class WholetoneImage extends HTMLElement {
     this._error.hidden = true;
     root.append(this._canvas, this._error);
     this._wt = null;
-    this._specs = null;          // {params, presets} once the engine is up
-    this._loadedSrc = null;
+    this._specs = null; // {params, presets} once the engine is up
+    this._forget();
     this._dirty = false;
     this._busy = false;
     this._abort = null;
     this._optimising = false;
-    this._recovered = false;     // a crash was recovered from since the last good render
+    this._recovered = false; // a crash was recovered from since the last good render
     this._observer = new MutationObserver((records) => {
       if (records.some((r) => this._relevant(r.attributeName))) this._schedule();
     });
@@ -84,17 +92,25 @@ export class WholetoneImage extends HTMLElement {
     if (this._abort) this._abort.abort();
     if (this._wt) this._wt.terminate();
     this._wt = null;
-    this._loadedSrc = null;
+    this._forget();
   }
 
   // The engine instance (see wholetone.mjs), e.g. for fix() or exportSvg().
-  get wholetone() { return this._wt; }
-  get canvas() { return this._canvas; }
+  get wholetone() {
+    return this._wt;
+  }
+  get canvas() {
+    return this._canvas;
+  }
   exportPng() {
-    return this._wt ? this._wt.exportPng() : Promise.reject(new Error('the element has no engine (not on a page?)'));
+    return this._wt
+      ? this._wt.exportPng()
+      : Promise.reject(new Error('the element has no engine (not on a page?)'));
   }
   exportSvg() {
-    return this._wt ? this._wt.exportSvg() : Promise.reject(new Error('the element has no engine (not on a page?)'));
+    return this._wt
+      ? this._wt.exportSvg()
+      : Promise.reject(new Error('the element has no engine (not on a page?)'));
   }
 
   _relevant(name) {
@@ -134,16 +150,43 @@ export class WholetoneImage extends HTMLElement {
     if (presetName) {
       const preset = this._specs.presets.find((p) => p.name === presetName);
       if (!preset) {
-        throw new Error(`unknown preset '${presetName}' (one of: ${this._specs.presets.map((p) => p.name).join('; ')})`);
+        throw new Error(
+          `unknown preset '${presetName}' (one of: ${this._specs.presets.map((p) => p.name).join('; ')})`,
+        );
       }
       Object.assign(values, preset.values);
     }
     for (const p of this._specs.params) {
       if (!this.hasAttribute(p.name)) continue;
       const v = this.getAttribute(p.name).trim();
-      values[p.name] = p.type === 'bool' && v === '' ? 1 : v;  // strings: the engine parses them as the CLI does
+      values[p.name] = p.type === 'bool' && v === '' ? 1 : v; // strings: the engine parses them as the CLI does
     }
     return values;
+  }
+
+  // What the engine holds: nothing (a new engine, or none).
+  _forget() {
+    this._loadedSrc = null; // the photo loaded
+    this._applied = null; // the parameter values it has, {name: value}
+    this._regions = null; // the regions of its segmentation (null: not segmented)
+  }
+
+  // What it takes to show these values of this photo, from each changed
+  // parameter's `apply` (see the top of this file): {load, segment, send},
+  // send = the values to set first.
+  _plan(values, src) {
+    const applied = this._applied;
+    const changed = this._specs.params.filter(
+      (p) => !applied || String(values[p.name]) !== String(applied[p.name]),
+    );
+    const needs = (apply) => changed.some((p) => p.apply === apply);
+    const load = src !== this._loadedSrc || needs('load');
+    const segment = load || this._regions === null || needs('segment');
+    const send = {};
+    for (const p of changed) send[p.name] = values[p.name];
+    // The seed applies as 'restart': sent, it starts a fresh run on the same segmentation.
+    if (!segment && (needs('live') || needs('restart'))) send.seed = values.seed;
+    return { load, segment, send };
   }
 
   // The engine died by itself: start a new one and render again, once per
@@ -151,7 +194,7 @@ export class WholetoneImage extends HTMLElement {
   _onCrash(wt, err) {
     if (this._wt !== wt) return;
     this._wt = null;
-    this._loadedSrc = null;
+    this._forget();
     if (!this.isConnected) return;
     if (this._recovered) {
       this._showError(err);
@@ -166,9 +209,13 @@ export class WholetoneImage extends HTMLElement {
     this._error.textContent = `wholetone: ${message}`;
     this._error.hidden = false;
     this._setState('error');
-    this.dispatchEvent(new CustomEvent('wholetone-error', {
-      bubbles: true, composed: true, detail: { message, error },
-    }));
+    this.dispatchEvent(
+      new CustomEvent('wholetone-error', {
+        bubbles: true,
+        composed: true,
+        detail: { message, error },
+      }),
+    );
   }
 
   _onFrame(frame) {
@@ -181,7 +228,11 @@ export class WholetoneImage extends HTMLElement {
     const c = this._canvas;
     if (c.width !== frame.width) c.width = frame.width;
     if (c.height !== frame.height) c.height = frame.height;
-    c.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(frame.pixels), frame.width, frame.height), 0, 0);
+    c.getContext('2d').putImageData(
+      new ImageData(new Uint8ClampedArray(frame.pixels), frame.width, frame.height),
+      0,
+      0,
+    );
     c.hidden = false;
   }
 
@@ -189,7 +240,8 @@ export class WholetoneImage extends HTMLElement {
     const src = this.getAttribute('src');
     const ctl = new AbortController();
     this._abort = ctl;
-    if (!src) {  // nothing to show (yet)
+    if (!src) {
+      // nothing to show (yet)
       this._canvas.hidden = true;
       this._error.hidden = true;
       this._setState('empty');
@@ -197,23 +249,34 @@ export class WholetoneImage extends HTMLElement {
     }
     try {
       if (!this._wt) {
-        const wt = createWholetone({ onFrame: (f) => this._onFrame(f), onCrash: (err) => this._onCrash(wt, err) });
+        const wt = createWholetone({
+          onFrame: (f) => this._onFrame(f),
+          onCrash: (err) => this._onCrash(wt, err),
+        });
         this._wt = wt;
       }
       const wt = this._wt;
       this._setState('loading');
       if (!this._specs) this._specs = await wt.ready;
       const values = this._values();
-      if (src !== this._loadedSrc) {
+      const plan = this._plan(values, src);
+      if (Object.keys(plan.send).length) {
+        await wt.setParams(plan.send); // all or nothing: on an error the engine keeps what it had
+        this._applied = values;
+      }
+      if (plan.load) {
+        this._loadedSrc = null; // until it loads: a failure is retried at the next render
         await wt.load(src);
         this._loadedSrc = src;
+        this._regions = null;
       }
       if (this._dirty) return;
-      this._setState('segmenting');
-      await wt.setParams(values);
-      // Re-segmenting on every change restarts the optimiser from the seed, so
-      // the picture depends only on the attributes, never on their history.
-      const seg = await wt.segment();
+      if (plan.segment) {
+        // A new segmentation starts the optimiser from the seed.
+        this._setState('segmenting');
+        this._regions = null; // on a failure, the segmentation no longer matches the values
+        this._regions = (await wt.segment()).regions;
+      }
       if (this._dirty) return;
       this._setState('optimising');
       this._optimising = true;
@@ -226,13 +289,22 @@ export class WholetoneImage extends HTMLElement {
       this._error.textContent = '';
       this._recovered = false;
       this._setState('done');
-      this.dispatchEvent(new CustomEvent('wholetone-done', {
-        bubbles: true, composed: true,
-        detail: { width: shown.width, height: shown.height, regions: seg.regions, progress },
-      }));
+      this.dispatchEvent(
+        new CustomEvent('wholetone-done', {
+          bubbles: true,
+          composed: true,
+          detail: {
+            width: shown.width,
+            height: shown.height,
+            regions: this._regions,
+            progress,
+            segmented: plan.segment,
+          },
+        }),
+      );
     } catch (error) {
       this._optimising = false;
-      if ((error && error.name === 'AbortError') || this._dirty || !this.isConnected) return;  // superseded
+      if ((error && error.name === 'AbortError') || this._dirty || !this.isConnected) return; // superseded
       // A crash is handled by _onCrash (which renders again once).
       if (this._wt === null || !this._wt.alive) return;
       this._showError(error);
