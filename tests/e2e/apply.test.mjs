@@ -15,6 +15,7 @@ const NOTES = {
   live: 'applies live',
   restart: 'restarts the run',
   picture: 'redraws the result',
+  export: 'SVG export',
   segment: 're-segments',
   load: 'next photo',
 };
@@ -102,7 +103,7 @@ test('studio: each control shows how it applies, as the registry says', async (t
 test('studio: every live, restart and picture control changes the running optimisation without a re-segmentation', async (t) => {
   const { page, problems } = await openSmallPhoto(t);
   const immediate = specs.filter((s) => ['live', 'restart', 'picture'].includes(s.apply));
-  assert.ok(immediate.length >= 30, `${immediate.length} controls`);
+  assert.ok(immediate.length >= 24, `${immediate.length} controls`);
   for (const spec of immediate) {
     const before = await counters(page);
     await move(page, spec);
@@ -126,7 +127,7 @@ test('studio: every live, restart and picture control changes the running optimi
   assert.deepEqual(problems, []);
 });
 
-test('studio: every segmentation control re-segments; a load control waits for the next photo', async (t) => {
+test('studio: every segmentation control re-segments; export and load controls do not run the optimiser', async (t) => {
   const { page, problems } = await openSmallPhoto(t);
   const resegmented = async (what, act) => {
     const before = await counters(page);
@@ -155,6 +156,18 @@ test('studio: every segmentation control re-segments; a load control waits for t
     await resegmented(spec.name, () => move(page, spec));
 
   // A load parameter: accepted, said to apply to the next photo; nothing runs.
+  // An export parameter: accepted at once; it changes what Download SVG
+  // writes, so nothing is segmented and the optimiser does not run.
+  for (const spec of specs.filter((s) => s.apply === 'export')) {
+    const before = await counters(page);
+    await move(page, spec);
+    await page.waitForFunction((b) => (document.body.dataset.lastChange || '') !== b.lastChange, before, {
+      timeout: 10000,
+    });
+    const after = await counters(page);
+    assert.equal(after.segmentations, before.segmentations, spec.name);
+    assert.equal(after.progress, before.progress, `${spec.name}: the optimiser did not run`);
+  }
   for (const spec of specs.filter((s) => s.apply === 'load')) {
     const before = await counters(page);
     await move(page, spec);

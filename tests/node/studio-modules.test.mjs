@@ -120,7 +120,15 @@ test('registry: every parameter says how it applies, and the studio knows what t
   const M = await loadModule();
   const { params, presets } = M.paramSpecs();
   const applies = new Set(params.map((p) => p.apply));
-  assert.deepEqual([...applies].sort(), ['abstraction', 'live', 'load', 'picture', 'restart', 'segment']);
+  assert.deepEqual([...applies].sort(), [
+    'abstraction',
+    'export',
+    'live',
+    'load',
+    'picture',
+    'restart',
+    'segment',
+  ]);
   for (const p of params) {
     assert.ok(Array.isArray(p.methods) && Array.isArray(p.styles), p.name);
     const does = [
@@ -135,7 +143,13 @@ test('registry: every parameter says how it applies, and the studio knows what t
   const names = (f) => params.filter(f).map((p) => p.name);
   // The drift issue 14 names: the whole optimiser group is not one kind.
   assert.ok(names(registry.sendsAtOnce).includes('cooling'));
-  assert.deepEqual(names((p) => p.apply === 'restart').sort(), ['algorithm', 'initial-temperature', 'seed']);
+  assert.deepEqual(names((p) => p.apply === 'restart').sort(), [
+    'algorithm',
+    'exponent',
+    'initial-temperature',
+    'p',
+    'seed',
+  ]);
   // Segmenters' own parameters show only for their segmenter (slico shares slic's).
   const slic = params.find((p) => p.name === 'slic-region-size');
   assert.ok(registry.belongsToMethod(slic, 'slico') && !registry.belongsToMethod(slic, 'fh'));

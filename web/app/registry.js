@@ -7,7 +7,8 @@
 // spec.apply says how a change takes effect:
 //   live     the running optimisation at once, with a reheat (energy, optimiser options)
 //   restart  a new optimisation run on the same segmentation at once (seed, algorithm, ...)
-//   picture  only the finished picture (post-processing, tracing): the next frame
+//   picture  only the finished picture (post-processing): the next frame
+//   export   only the traced SVG (the tracer's options): the next Download SVG
 //   segment  needs a new segmentation (the segmenter and its parameters, region limits)
 //   load     the next photo (decoding limits)
 //   abstraction  only the region-abstraction mode's styles
@@ -17,7 +18,7 @@
 // What the studio does with a change, by `apply`: send it to the engine at
 // once (coalesced per animation frame), re-segment after it, or keep it for
 // the next photo. Abstraction parameters belong to the abstraction mode.
-export const sendsAtOnce = (spec) => ['live', 'restart', 'picture'].includes(spec.apply);
+export const sendsAtOnce = (spec) => ['live', 'restart', 'picture', 'export'].includes(spec.apply);
 export const resegments = (spec) => spec.apply === 'segment';
 export const nextPhoto = (spec) => spec.apply === 'load';
 
@@ -33,6 +34,7 @@ export const APPLY_NOTES = {
     text: 'redraws the result',
     title: 'Changes only the finished picture; the optimisation is kept.',
   },
+  export: { text: 'SVG export', title: 'Changes only the traced SVG that Download SVG writes.' },
   segment: { text: 're-segments', title: 'Segments the photo again, then optimises anew.' },
   load: { text: 'next photo', title: 'Takes effect when the next photo is opened.' },
 };

@@ -19,7 +19,8 @@
 // re-segments; a 'live' or 'restart' parameter starts a fresh optimisation
 // from the seed on the same segmentation (never a reheat of the old run,
 // whose result would depend on the order of the changes); a 'picture'
-// parameter only redraws.
+// parameter only redraws; an 'export' one (the tracer's) changes only what
+// exportSvg() writes.
 //
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
 // regions, progress, segmented}} after each render (segmented: whether this

@@ -136,7 +136,8 @@ export function createWholetone(options = {}) {
     // effect as its registry entry's `apply` says ((await wt.ready).params):
     // 'live' ones change a running optimisation at once (it reheats),
     // 'restart' ones start a new run on the same segmentation, 'picture' ones
-    // change only the finished picture, 'segment' ones wait for the next
+    // change only the finished picture, 'export' ones only exportSvg(),
+    // 'segment' ones wait for the next
     // segment(), 'load' ones for the next load().
     async setParams(values) {
       await call('setParams', { values: values || {} });

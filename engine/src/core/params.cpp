@@ -166,10 +166,10 @@ const std::vector<ParamSpec> kParams = {
    ParamApply::Live, "", ""},
   {"exponent", T::Float, 0.2, 0.01, 1, 0.01, "Contrast exponent",
    "Exponent applied to colour differences in C_alike and C_opp (paper: 1/5).", "energy", "",
-   ParamApply::Live, "", ""},
+   ParamApply::Restart, "", ""},
   {"p", T::Float, 2, 1, 100, 0.1, "Feature penalty",
    "p_ij for boundaries between different high-level features (>= 1).", "energy", "",
-   ParamApply::Live, "", ""},
+   ParamApply::Restart, "", ""},
 
   // ---- optimiser (Xu & Kaplan sections 4 and 6) ------------------------------
   {"subgraph", T::Int, 4, 1, 8, 1, "Subgraph size",
@@ -232,26 +232,26 @@ const std::vector<ParamSpec> kParams = {
   // ---- vectorisation (Selinger 2003) ------------------------------------------
   {"turdsize", T::Int, 2, 0, 100000, 1, "Speckle size",
    "Paths enclosing this many pixels or fewer are dropped (potrace's turdsize).", "trace", "",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"alphamax", T::Float, 1, 0, 1.3334, 0.05, "Corner threshold",
    "Smoothness: 0 gives a polygon, 1.3334 no corners (potrace's alphamax).", "trace", "",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"opttolerance", T::Float, 0.2, 0, 5, 0.05, "Curve tolerance",
    "Curve optimisation tolerance (potrace's opttolerance; 0 disables).", "trace", "",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"fill-rule", T::Enum, 0, 0, 1, 1, "Fill rule",
    "SVG fill rule of the traced paths.", "trace", "evenodd,nonzero",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"turn-policy", T::Enum, 0, 0, 3, 1, "Turn policy",
    "Which colour joins at a diagonal pixel pair (potrace's turnpolicy).", "trace",
    "minority,majority,black,white",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"compound-path", T::Bool, 0, 0, 1, 1, "One compound path",
    "Write all fills as one SVG path instead of one path per shape.", "trace", "",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
   {"physical-width", T::Float, 0, 0, 10000, 1, "Width (mm)",
    "Physical SVG width in millimetres (0: size in pixels); height keeps the aspect.", "trace", "",
-   ParamApply::Picture, "", ""},
+   ParamApply::Export, "", ""},
 };
 // clang-format on
 
@@ -329,6 +329,7 @@ const char* paramApplyName(ParamApply a) {
     case ParamApply::Restart: return "restart";
     case ParamApply::Live: return "live";
     case ParamApply::Picture: return "picture";
+    case ParamApply::Export: return "export";
     case ParamApply::Abstraction: return "abstraction";
   }
   return "?";

@@ -55,16 +55,16 @@ void Session::dropSegmentation() {
 
 // Applies changed parameters as the registry says (ParamSpec::apply): live
 // ones to the running optimisation, once per kind (one reheat per kind,
-// however many weights changed); restart ones, and the exponent and p
-// (they change every edge's cost), start a fresh run; the others wait for
-// the next segment() or photo, or only change the picture.
+// however many weights changed); restart ones (among them the exponent and
+// p, which change every edge's cost) start a fresh run; the others wait for
+// the next segment() or photo, or only change the picture or the export.
 Status Session::applyChanges(const std::vector<std::string>& names) {
   if (!isSegmented()) return Status::ok();
   bool weights = false, target = false, options = false, fresh = false;
   for (const auto& name : names) {
     const ParamSpec* s = findParam(name);
     if (!s) continue;
-    if (s->apply == ParamApply::Restart || name == "exponent" || name == "p")
+    if (s->apply == ParamApply::Restart)
       fresh = true;
     else if (s->apply != ParamApply::Live)
       continue;

@@ -188,8 +188,7 @@ TEST_CASE("session: every live parameter reaches the running optimiser, restart 
     CHECK(s.params().get(p.name) == v);
     CHECK_FALSE(s.progress().done);  // the optimisation runs again
     checkAnnealerSees(s);
-    if (p.apply == ParamApply::Live && std::string(p.name) != "exponent" &&
-        std::string(p.name) != "p") {
+    if (p.apply == ParamApply::Live) {
       CHECK(s.progress().steps == steps);  // the same run goes on, reheated
       ++live;
     } else {
@@ -198,8 +197,8 @@ TEST_CASE("session: every live parameter reaches the running optimiser, restart 
     }
     runToEnd(s);
   }
-  CHECK(live >= 14);
-  CHECK(restart >= 3);
+  CHECK(live >= 12);
+  CHECK(restart >= 5);
 }
 
 TEST_CASE("session: segment, picture and load parameters leave the optimiser alone",

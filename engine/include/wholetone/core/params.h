@@ -29,7 +29,8 @@ enum class ParamApply {
   Segment,      // at the next segmentation (segmenters, region limits)
   Restart,      // starts a new optimisation run on the same segmentation
   Live,         // the running optimisation at once, with the temperature bump of section 6
-  Picture,      // the finished picture only (post-processing, tracing)
+  Picture,      // the finished picture only (post-processing: OPEN/CLOSE, edge lines)
+  Export,       // the traced SVG only (the tracer's options)
   Abstraction,  // the region abstraction only (its styles); a new abstraction run
 };
 

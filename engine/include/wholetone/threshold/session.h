@@ -8,10 +8,10 @@
 // effect (ParamSpec::apply): "live" ones change the running optimisation at
 // once with the paper's temperature bump (section 6; weights, target area,
 // subgraph size, cooling, patience, ...), "restart" ones (seed, algorithm,
-// initial temperature) start a new run on the same segmentation, "segment"
-// ones take effect at the next segment(), "picture" ones only change the
-// finished picture. The exponent and p change every edge's cost: the run
-// starts anew on the new energy.
+// initial temperature, and the exponent and p, which change every edge's
+// cost) start a new run on the same segmentation, "segment" ones take effect
+// at the next segment(), "picture" ones only change the finished picture,
+// "export" ones only the traced SVG.
 //
 // Fixes (section 6) are stored as pixel positions, so they survive a new
 // segmentation (each fix pins the region under its pixel). Fixes that are
