@@ -21,11 +21,11 @@
 // Prints one line per case and "same-output: N same, N extended, N
 // re-encoded, N differ"; exit 1 on any real difference.
 import { spawnSync } from 'node:child_process';
-import { inflateSync } from 'node:zlib';
 import { createRequire } from 'node:module';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { decodePng } from '../tests/node/png.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const args = process.argv.slice(2);
@@ -323,61 +323,22 @@ function extends_(ref, cur) {
   return JSON.stringify(ref) === JSON.stringify(cur);
 }
 
-// RGBA of an 8-bit RGB/RGBA PNG (rsvg-convert's output).
-function pngPixels(buf) {
-  let off = 8,
-    w = 0,
-    h = 0,
-    ct = 6;
-  const idat = [];
-  while (off < buf.length) {
-    const n = buf.readUInt32BE(off),
-      type = buf.toString('ascii', off + 4, off + 8),
-      d = buf.subarray(off + 8, off + 8 + n);
-    if (type === 'IHDR') {
-      w = d.readUInt32BE(0);
-      h = d.readUInt32BE(4);
-      ct = d[9];
-    }
-    if (type === 'IDAT') idat.push(d);
-    off += 12 + n;
-  }
-  const bpp = ct === 6 ? 4 : 3,
-    stride = w * bpp,
-    raw = inflateSync(Buffer.concat(idat)),
-    out = Buffer.alloc(h * stride);
-  for (let y = 0; y < h; y++) {
-    const f = raw[y * (stride + 1)];
-    for (let x = 0; x < stride; x++) {
-      const r = raw[y * (stride + 1) + 1 + x],
-        a = x >= bpp ? out[y * stride + x - bpp] : 0;
-      const b = y ? out[(y - 1) * stride + x] : 0,
-        c = x >= bpp && y ? out[(y - 1) * stride + x - bpp] : 0;
-      const pa = Math.abs(b - c),
-        pb = Math.abs(a - c),
-        pc = Math.abs(a + b - 2 * c);
-      out[y * stride + x] =
-        (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
-    }
-  }
-  return { w, h, bpp, out };
-}
 function rendersTheSame(fa, fb) {
   if (!existsSync('/usr/bin/rsvg-convert')) return false;
   const pa = fa + '.render.png',
     pb = fb + '.render.png';
   if (sh('rsvg-convert', [fa, '-o', pa], { check: false }).status !== 0) return false;
   if (sh('rsvg-convert', [fb, '-o', pb], { check: false }).status !== 0) return false;
-  const x = pngPixels(readFileSync(pa)),
-    y = pngPixels(readFileSync(pb));
-  if (x.w !== y.w || x.h !== y.h || x.bpp !== y.bpp) return false;
+  const x = decodePng(readFileSync(pa)),
+    y = decodePng(readFileSync(pb));
+  if (x.width !== y.width || x.height !== y.height || x.channels !== y.channels) return false;
   let off = 0;
-  for (let i = 0; i < x.out.length; i += x.bpp) {
+  for (let i = 0; i < x.data.length; i += x.channels) {
     let d = 0;
-    for (let k = 0; k < x.bpp; k++) d = Math.max(d, Math.abs(x.out[i + k] - y.out[i + k]));
+    for (let k = 0; k < x.channels; k++) d = Math.max(d, Math.abs(x.data[i + k] - y.data[i + k]));
     if (d > 16) off++;
   }
-  return off <= 0.001 * x.w * x.h;
+  return off <= 0.001 * x.width * x.height;
 }
 
 // [kind, message] per file that is not byte-identical; kind is 'extended',

@@ -7,7 +7,7 @@ import { writeFileSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { openApp } from './support.mjs';
 import { fixtures, dataDir, needData } from '../node/support.mjs';
-import { encodeGreyPng } from '../node/png-encode.mjs';
+import { encodeGreyPng } from '../node/png.mjs';
 
 const regions = async (page) => Number(await page.getAttribute('body', 'data-regions'));
 const progressCount = async (page) => Number(await page.getAttribute('body', 'data-progress'));

@@ -3,9 +3,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { readFileSync } from 'node:fs';
-import { inflateSync } from 'node:zlib';
 import { openApp, canvasPixels } from './support.mjs';
 import { fixtures } from '../node/support.mjs';
+import { decodePng as readPng, rgba } from '../node/png.mjs';
 
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 const progressCount = async (page) => Number(await page.getAttribute('body', 'data-progress'));
@@ -35,58 +35,11 @@ function differing(a, b) {
   return n;
 }
 
-// Minimal PNG decoder for 8-bit RGBA non-interlaced PNGs (what the engine writes).
-function decodePng(buf) {
-  let off = 8,
-    w = 0,
-    h = 0,
-    ct = 0;
-  const idat = [];
-  while (off < buf.length) {
-    const len = buf.readUInt32BE(off),
-      type = buf.toString('ascii', off + 4, off + 8);
-    const data = buf.subarray(off + 8, off + 8 + len);
-    if (type === 'IHDR') {
-      w = data.readUInt32BE(0);
-      h = data.readUInt32BE(4);
-      assert.equal(data[8], 8);
-      ct = data[9];
-    }
-    if (type === 'IDAT') idat.push(data);
-    off += 12 + len;
-  }
-  const raw = inflateSync(Buffer.concat(idat));
-  assert.ok(ct === 0 || ct === 6, `colour type ${ct}`);
-  const bpp = ct === 6 ? 4 : 1,
-    stride = w * bpp,
-    out = new Uint8Array(w * h * bpp);
-  for (let y = 0; y < h; ++y) {
-    const f = raw[y * (stride + 1)];
-    for (let x = 0; x < stride; ++x) {
-      const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= bpp ? out[y * stride + x - bpp] : 0;
-      const b = y > 0 ? out[(y - 1) * stride + x] : 0;
-      const c = x >= bpp && y > 0 ? out[(y - 1) * stride + x - bpp] : 0;
-      let v;
-      if (f === 0) v = r;
-      else if (f === 1) v = r + a;
-      else if (f === 2) v = r + b;
-      else if (f === 3) v = r + ((a + b) >> 1);
-      else {
-        const p = a + b - c,
-          pa = Math.abs(p - a),
-          pb = Math.abs(p - b),
-          pc = Math.abs(p - c);
-        v = r + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c);
-      }
-      out[y * stride + x] = v & 255;
-    }
-  }
-  if (bpp === 4) return { width: w, height: h, data: Array.from(out) };
-  const rgba = new Uint8Array(w * h * 4); // grey -> RGBA
-  for (let i = 0; i < w * h; ++i) rgba.set([out[i], out[i], out[i], 255], 4 * i);
-  return { width: w, height: h, data: Array.from(rgba) };
-}
+// An 8-bit PNG as {width, height, data: RGBA array} (tests/node/png.mjs).
+const decodePng = (buf) => {
+  const png = readPng(buf);
+  return { width: png.width, height: png.height, data: Array.from(rgba(png)) };
+};
 
 test('studio: sample, live slider, click-to-fix, export, bad file, upload', async (t) => {
   const { page, problems } = await openApp(t);

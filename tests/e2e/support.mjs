@@ -7,6 +7,19 @@ import path from 'node:path';
 import { startServer } from '../../scripts/serve.mjs';
 
 // options.root serves another folder instead of web/ (e.g. an unpacked tarball).
+// Debian's Chromium, headless, without the background connections this
+// machine's closed network refuses (docs/toolchain.md).
+export const CHROMIUM_ARGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+
 export async function openApp(t, urlPath = '/', options = {}) {
   const server = await startServer(0, '127.0.0.1', options.root);
   const origin = `http://127.0.0.1:${server.address().port}`;
@@ -15,16 +28,7 @@ export async function openApp(t, urlPath = '/', options = {}) {
     executablePath: '/usr/bin/chromium',
     headless: true,
     acceptDownloads: true,
-    args: [
-      '--headless',
-      '--no-sandbox',
-      '--disable-gpu',
-      '--disable-quic',
-      '--no-first-run',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-    ],
+    args: CHROMIUM_ARGS,
   });
   const page = context.pages()[0] ?? (await context.newPage());
   const problems = []; // console errors, page errors, foreign requests

@@ -5,9 +5,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { readFileSync } from 'node:fs';
-import { inflateSync } from 'node:zlib';
 import { openApp } from './support.mjs';
 import { fixtures, root, loadModule } from '../node/support.mjs';
+import { decodePng as readPng, rgba } from '../node/png.mjs';
 
 const M = await loadModule();
 
@@ -21,53 +21,11 @@ const waitRuns = (page, n, timeout = 20000) =>
     { timeout },
   );
 
-// 8-bit PNG (grey, RGB or RGBA, non-interlaced) -> {width, height, data: RGBA}.
-function decodePng(buf) {
-  let off = 8,
-    w = 0,
-    h = 0,
-    ct = 0;
-  const idat = [];
-  while (off < buf.length) {
-    const len = buf.readUInt32BE(off),
-      type = buf.toString('ascii', off + 4, off + 8);
-    const d = buf.subarray(off + 8, off + 8 + len);
-    if (type === 'IHDR') {
-      w = d.readUInt32BE(0);
-      h = d.readUInt32BE(4);
-      assert.equal(d[8], 8);
-      ct = d[9];
-      assert.equal(d[12], 0);
-    }
-    if (type === 'IDAT') idat.push(d);
-    off += 12 + len;
-  }
-  const bpp = { 0: 1, 2: 3, 6: 4 }[ct];
-  assert.ok(bpp, `colour type ${ct}`);
-  const raw = inflateSync(Buffer.concat(idat)),
-    stride = w * bpp,
-    out = new Uint8Array(stride * h);
-  for (let y = 0; y < h; ++y) {
-    const f = raw[y * (stride + 1)];
-    for (let x = 0; x < stride; ++x) {
-      const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= bpp ? out[y * stride + x - bpp] : 0,
-        b = y ? out[(y - 1) * stride + x] : 0;
-      const c = x >= bpp && y ? out[(y - 1) * stride + x - bpp] : 0;
-      const p = a + b - c,
-        pa = Math.abs(p - a),
-        pb = Math.abs(p - b),
-        pc = Math.abs(p - c);
-      out[y * stride + x] =
-        (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
-    }
-  }
-  const data = new Uint8Array(w * h * 4);
-  for (let i = 0; i < w * h; ++i)
-    for (let c = 0; c < 4; ++c)
-      data[4 * i + c] = c === 3 ? (bpp === 4 ? out[4 * i + 3] : 255) : out[i * bpp + (bpp === 1 ? 0 : c)];
-  return { width: w, height: h, data };
-}
+// An 8-bit PNG as {width, height, data: RGBA} (tests/node/png.mjs).
+const decodePng = (buf) => {
+  const png = readPng(buf);
+  return { width: png.width, height: png.height, data: rgba(png) };
+};
 // A canvas's RGBA pixels, sent as base64 (far faster than a JSON array of numbers).
 async function canvasPixels(page, selector) {
   const { width, height, b64 } = await page.$eval(selector, (c) => {

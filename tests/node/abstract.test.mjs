@@ -8,8 +8,8 @@ import { createRequire } from 'node:module';
 import { readFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import { inflateSync } from 'node:zlib';
 import { loadModule, fixtures, root, runCli } from './support.mjs';
+import { decodePng, rgba } from './png.mjs';
 
 const require = createRequire(import.meta.url);
 const Protocol = require(path.join(root, 'web/protocol.js'));
@@ -18,42 +18,8 @@ const M = await loadModule();
 const small = readFileSync(path.join(fixtures, 'small.png'));
 const reference = readFileSync(path.join(root, 'web/samples/coffee.png'));
 
-// RGBA pixels of an 8-bit RGBA PNG written by the engine (filter types 0-4).
-function pngPixels(buf) {
-  let off = 8,
-    w = 0;
-  const idat = [];
-  while (off < buf.length) {
-    const len = buf.readUInt32BE(off),
-      type = buf.toString('ascii', off + 4, off + 8);
-    if (type === 'IHDR') {
-      w = buf.readUInt32BE(off + 8);
-      assert.equal(buf[off + 17], 6, 'RGBA');
-    }
-    if (type === 'IDAT') idat.push(buf.subarray(off + 8, off + 8 + len));
-    off += 12 + len;
-  }
-  const raw = inflateSync(Buffer.concat(idat)),
-    stride = 4 * w,
-    h = raw.length / (stride + 1);
-  const out = new Uint8Array(stride * h);
-  for (let y = 0; y < h; ++y) {
-    const f = raw[y * (stride + 1)];
-    for (let x = 0; x < stride; ++x) {
-      const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= 4 ? out[y * stride + x - 4] : 0,
-        b = y ? out[(y - 1) * stride + x] : 0;
-      const c = x >= 4 && y ? out[(y - 1) * stride + x - 4] : 0;
-      const p = a + b - c,
-        pa = Math.abs(p - a),
-        pb = Math.abs(p - b),
-        pc = Math.abs(p - c);
-      out[y * stride + x] =
-        (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
-    }
-  }
-  return out;
-}
+// RGBA pixels of a PNG the engine wrote.
+const pngPixels = (buf) => rgba(decodePng(buf));
 
 test('abstract: every style renders the photo, PNG = pixels, SVG for rdp/fourier', () => {
   for (const style of Protocol.abstractStyles) {

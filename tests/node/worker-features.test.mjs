@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { loadModule, fixtures } from './support.mjs';
 import { workerHarness } from './worker-harness.mjs';
-import { encodeGreyPng } from './png-encode.mjs';
+import { encodeGreyPng } from './png.mjs';
 
 const M = await loadModule();
 const harness = () => workerHarness(M);

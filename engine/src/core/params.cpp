@@ -286,9 +286,7 @@ const std::vector<Preset> kPresets = {
 };
 
 std::string rangeText(const ParamSpec& s) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "[%.10g, %.10g]", s.min, s.max);
-  return buf;
+  return "[" + formatNumber(s.min) + ", " + formatNumber(s.max) + "]";
 }
 
 }  // namespace
@@ -351,10 +349,8 @@ Status ParamSet::set(const std::string& name, double value) {
   if (!std::isfinite(value))
     return invalidArgument("parameter '" + name + "' must be a finite number in " + rangeText(*s));
   if (value < s->min || value > s->max) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.10g", value);
-    return invalidArgument("parameter '" + name + "' = " + buf + " is outside its range " +
-                           rangeText(*s));
+    return invalidArgument("parameter '" + name + "' = " + formatNumber(value) +
+                           " is outside its range " + rangeText(*s));
   }
   if (s->type != ParamType::Float && value != std::floor(value))
     return invalidArgument("parameter '" + name + "' must be a whole number in " + rangeText(*s));

@@ -8,29 +8,20 @@
 
 namespace wt {
 
-namespace {
-
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-}  // namespace
-
 Status validateAnnealOptions(const AnnealOptions& o) {
   if (o.subgraph < 1 || o.subgraph > 8)
     return invalidArgument("subgraph = " + std::to_string(o.subgraph) + " is outside 1..8");
   if (!std::isfinite(o.initialTemperature) || o.initialTemperature <= 0)
     return invalidArgument("initial-temperature must be a finite number > 0, not " +
-                           num(o.initialTemperature));
+                           formatNumber(o.initialTemperature));
   if (!std::isfinite(o.cooling) || o.cooling <= 0 || o.cooling >= 1)
-    return invalidArgument("cooling = " + num(o.cooling) + " is outside (0, 1)");
+    return invalidArgument("cooling = " + formatNumber(o.cooling) + " is outside (0, 1)");
   if (o.patience < 1) return invalidArgument("patience must be >= 1");
   if (!std::isfinite(o.randomProposal) || o.randomProposal < 0 || o.randomProposal > 1)
-    return invalidArgument("random-proposal = " + num(o.randomProposal) + " is outside [0, 1]");
+    return invalidArgument("random-proposal = " + formatNumber(o.randomProposal) +
+                           " is outside [0, 1]");
   if (!std::isfinite(o.reheat) || o.reheat < 0)
-    return invalidArgument("reheat = " + num(o.reheat) + " must be finite and >= 0");
+    return invalidArgument("reheat = " + formatNumber(o.reheat) + " must be finite and >= 0");
   if (o.maxVisits < 0) return invalidArgument("max-visits must be >= 0 (0: no bound)");
   if (o.restarts < 0 || o.restarts > 1000)
     return invalidArgument("restarts = " + std::to_string(o.restarts) + " is outside 0..1000");

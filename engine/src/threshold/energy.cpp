@@ -13,12 +13,6 @@ namespace wt {
 
 namespace {
 
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 // d_ij^e, with 0^e = 0.
 double contrastPow(double d, double e) { return d <= 0 ? 0.0 : det::pow(d, e); }
 
@@ -31,9 +25,9 @@ Status validateWeights(const Weights& w) {
   for (int t = 0; t < 5; ++t) {
     if (!std::isfinite(v[t]))
       return invalidArgument(std::string("weight ") + names[t] + " must be finite, not " +
-                             num(v[t]));
+                             formatNumber(v[t]));
     if (v[t] < 0)
-      return invalidArgument(std::string("weight ") + names[t] + " = " + num(v[t]) +
+      return invalidArgument(std::string("weight ") + names[t] + " = " + formatNumber(v[t]) +
                              " is negative; weights must be >= 0");
     sum += v[t];
   }
@@ -47,11 +41,11 @@ Status validateWeights(const Weights& w) {
 Status validateEnergyParams(const EnergyParams& e) {
   WT_RETURN_IF_ERROR(validateWeights(e.weights));
   if (!std::isfinite(e.targetArea) || e.targetArea < 0 || e.targetArea > 1)
-    return invalidArgument("target-area = " + num(e.targetArea) + " is outside [0, 1]");
+    return invalidArgument("target-area = " + formatNumber(e.targetArea) + " is outside [0, 1]");
   if (!std::isfinite(e.exponent) || e.exponent <= 0 || e.exponent > 1)
-    return invalidArgument("exponent = " + num(e.exponent) + " is outside (0, 1]");
+    return invalidArgument("exponent = " + formatNumber(e.exponent) + " is outside (0, 1]");
   if (!std::isfinite(e.p) || e.p < 1)
-    return invalidArgument("p = " + num(e.p) + " must be a finite number >= 1");
+    return invalidArgument("p = " + formatNumber(e.p) + " must be a finite number >= 1");
   return Status::ok();
 }
 
@@ -283,7 +277,7 @@ Status Energy::setWeights(const Weights& w) {
 
 Status Energy::setTargetArea(double t) {
   if (!std::isfinite(t) || t < 0 || t > 1)
-    return invalidArgument("target-area = " + num(t) + " is outside [0, 1]");
+    return invalidArgument("target-area = " + formatNumber(t) + " is outside [0, 1]");
   params_.targetArea = t;
   area_.setTarget(t);
   return Status::ok();

@@ -17,7 +17,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
-import zlib from 'node:zlib';
+import { decodePng } from '../../../tests/node/png.mjs';
 
 const work = mkdtempSync(path.join(tmpdir(), 'wt-bench-trace-'));
 
@@ -66,57 +66,10 @@ function buildPeer(root) {
   return exe;
 }
 
-// Minimal PNG (8-bit, non-interlaced) and PBM (P4) readers for scoring.
+// An 8-bit PNG file as {w, h, ch, px} (tests/node/png.mjs).
 function readPng(file) {
-  const d = readFileSync(file);
-  let pos = 8,
-    w = 0,
-    h = 0,
-    ct = 0;
-  const idat = [];
-  while (pos < d.length) {
-    const n = d.readUInt32BE(pos),
-      type = d.toString('ascii', pos + 4, pos + 8);
-    const c = d.subarray(pos + 8, pos + 8 + n);
-    if (type === 'IHDR') {
-      w = c.readUInt32BE(0);
-      h = c.readUInt32BE(4);
-      ct = c[9];
-    }
-    if (type === 'IDAT') idat.push(c);
-    pos += 12 + n;
-  }
-  const ch = { 0: 1, 2: 3, 4: 2, 6: 4 }[ct];
-  const raw = zlib.inflateSync(Buffer.concat(idat));
-  const stride = w * ch,
-    out = Buffer.alloc(h * stride);
-  let prev = Buffer.alloc(stride),
-    p = 0;
-  for (let y = 0; y < h; ++y) {
-    const f = raw[p++],
-      line = Buffer.from(raw.subarray(p, p + stride));
-    p += stride;
-    for (let i = 0; i < stride; ++i) {
-      const a = i >= ch ? line[i - ch] : 0,
-        b = prev[i],
-        c = i >= ch ? prev[i - ch] : 0;
-      let v = line[i];
-      if (f === 1) v += a;
-      else if (f === 2) v += b;
-      else if (f === 3) v += (a + b) >> 1;
-      else if (f === 4) {
-        const q = a + b - c,
-          pa = Math.abs(q - a),
-          pb = Math.abs(q - b),
-          pc = Math.abs(q - c);
-        v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
-      }
-      line[i] = v & 255;
-    }
-    line.copy(out, y * stride);
-    prev = line;
-  }
-  return { w, h, ch, px: out };
+  const png = decodePng(readFileSync(file));
+  return { w: png.width, h: png.height, ch: png.channels, px: png.data };
 }
 
 function readPbm(file) {

@@ -7,6 +7,7 @@
 // the message and exits 2, the wasm binding turns it into a JS Error.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -43,6 +44,14 @@ inline Status invalidArgument(std::string m) {
   return Status(StatusCode::InvalidArgument, std::move(m));
 }
 inline Status badData(std::string m) { return Status(StatusCode::BadData, std::move(m)); }
+
+// A number as messages print it: %g with `significant` digits (10 by
+// default: enough for every registry value, no noise digits).
+inline std::string formatNumber(double v, int significant = 10) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
+  return buf;
+}
 inline Status tooLarge(std::string m) { return Status(StatusCode::TooLarge, std::move(m)); }
 
 // Result<T>: a value or the Status that explains why there is none.
