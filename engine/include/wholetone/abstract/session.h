@@ -43,7 +43,6 @@ class AbstractSession {
   // The palette style's reference image, encoded or decoded as above.
   Status loadReference(const uint8_t* bytes, size_t size);
   Status setReference(ImageRGBA8 reference);
-  void clearReference() { reference_ = ImageRGBA8(); }
   bool hasReference() const { return reference_.width > 0; }
 
   // ---- parameters ------------------------------------------------------------
