@@ -40,6 +40,7 @@ add_executable(wt_tests
   unit/threshold/test_edge_lines.cpp
   unit/threshold/test_session.cpp
   unit/threshold/test_session_features.cpp
+  unit/threshold/test_working_copy.cpp
   unit/threshold/test_threshold_quality.cpp
   # abstract
   unit/abstract/test_seeds.cpp

@@ -465,6 +465,11 @@ val abstractFree(const val& photo, const val& style, const val& values, const va
 // that wrong types are errors with a message rather than silent zeros.
 class SessionJs {
  public:
+  // The interactive surfaces' defaults (params.h interactiveDefaults: a
+  // working copy of about a megapixel).
+  SessionJs() {
+    for (const auto& kv : wt::interactiveDefaults()) s_.setParam(kv.first, kv.second);
+  }
   void loadImage(const val& bytes) {
     guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(bytes);
@@ -531,8 +536,12 @@ class SessionJs {
     });
   }
   bool isSegmented() const { return s_.isSegmented(); }
+  // The photo's size (every coordinate is the photo's) and the working
+  // copy's (the size of frames, labels and views).
   int width() const { return s_.photo().width; }
   int height() const { return s_.photo().height; }
+  int workingWidth() const { return s_.working().width; }
+  int workingHeight() const { return s_.working().height; }
   int numRegions() const { return s_.graph().numRegions; }
   int regionAt(const val& x, const val& y) {
     return guarded([&] {
@@ -593,7 +602,7 @@ class SessionJs {
   val render(const std::string& view) {
     return guarded([&] {
       if (!s_.hasImage()) throwJsError("no photo loaded");
-      if (view == "original") return copyOut(s_.photo().pixels);
+      if (view == "original") return copyOut(s_.working().pixels);
       if (!s_.isSegmented()) throwJsError("the photo is not segmented yet");
       if (view == "result")
         s_.renderResult(frame_);
@@ -722,7 +731,7 @@ class SessionJs {
       if (!s_.hasImage()) throwJsError("no photo loaded");
       wt::AbstractSession a;
       setUpAbstraction(a, val::undefined(), style, values, reference);
-      throwIfError(a.setImage(s_.photo()));
+      throwIfError(a.setImage(s_.working()));
       return runAbstraction(a, onProgress, lanes);
     });
   }
@@ -752,6 +761,8 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("isSegmented", &SessionJs::isSegmented)
       .function("width", &SessionJs::width)
       .function("height", &SessionJs::height)
+      .function("workingWidth", &SessionJs::workingWidth)
+      .function("workingHeight", &SessionJs::workingHeight)
       .function("numRegions", &SessionJs::numRegions)
       .function("regionAt", &SessionJs::regionAt)
       .function("fixAt", &SessionJs::fixAt)

@@ -22,6 +22,10 @@ const std::vector<ParamSpec> kParams = {
   {"max-pixels", T::Int, 40e6, 1, 400e6, 1e6, "Maximum pixels",
    "Images with more pixels than this are refused before decoding.", "limits", "",
    ParamApply::Load, "", ""},
+  {"working-pixels", T::Int, 0, 0, 400e6, 1e5, "Working size (pixels)",
+   "Optimise a copy of at most this many pixels (area-averaged; 0: the photo itself); "
+   "exports stay at the photo's full size.", "limits", "",
+   ParamApply::Segment, "", ""},
   {"max-regions", T::Int, 1e6, 1, 50e6, 1e5, "Maximum regions",
    "Segmentations (after feature splits) with more regions than this are refused; raise a "
    "region size or downscale.", "limits", "",
@@ -258,6 +262,13 @@ const std::vector<ParamSpec> kParams = {
 // Presets named after the rows of the paper's Figure 9. Parameters of the
 // "energy" and "post" groups that a preset does not name are reset to their
 // defaults, so a preset always means the same picture.
+// See interactiveDefaults() in params.h. 1 MP: on this project's reference
+// machine (2 cores, Chromium) a 1 MP working copy segments and gives its first
+// black-and-white frame within the page's goals (README "Working size").
+const std::vector<std::pair<const char*, double>> kInteractiveDefaults = {
+    {"working-pixels", 1e6},
+};
+
 const std::vector<Preset> kPresets = {
     {"Colour only",
      "Thresholded luminance per region (Figure 5).",
@@ -402,6 +413,16 @@ std::string ParamSet::getChoice(const std::string& name) const {
 
 const std::vector<Preset>& presets() { return kPresets; }
 
+const std::vector<std::pair<const char*, double>>& interactiveDefaults() {
+  return kInteractiveDefaults;
+}
+
+double interactiveDefault(const ParamSpec& spec) {
+  for (const auto& kv : kInteractiveDefaults)
+    if (std::strcmp(kv.first, spec.name) == 0) return kv.second;
+  return spec.def;
+}
+
 const Preset* findPreset(const std::string& name) {
   for (const auto& p : kPresets)
     if (name == p.name) return &p;
@@ -438,7 +459,9 @@ std::string paramSpecsJson() {
   for (const auto& s : kParams) {
     w.beginObject();
     w.key("name").value(s.name).key("type").value(paramTypeName(s.type));
-    w.key("default").value(s.def).key("min").value(s.min).key("max").value(s.max);
+    w.key("default").value(s.def);
+    if (interactiveDefault(s) != s.def) w.key("interactiveDefault").value(interactiveDefault(s));
+    w.key("min").value(s.min).key("max").value(s.max);
     w.key("step").value(s.step).key("label").value(s.label).key("help").value(s.help);
     w.key("group").value(s.group);
     if (s.type == ParamType::Enum) {

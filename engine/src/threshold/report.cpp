@@ -17,6 +17,7 @@ std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& 
   JsonWriter w;
   w.beginObject();
   w.key("width").value(s.photo().width).key("height").value(s.photo().height);
+  w.key("workingWidth").value(s.working().width).key("workingHeight").value(s.working().height);
   w.key("segmenter").value(s.segmenterName());
   w.key("regions").value(g.numRegions).key("edges").value(int64_t(g.edges.size()));
   w.key("features").value(g.numFeatures);

@@ -6,6 +6,7 @@
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/overlay.h"
+#include "wholetone/imgproc/resize.h"
 #include "wholetone/segment/segment.h"
 #include "wholetone/threshold/energy.h"
 #include "wholetone/threshold/report.h"
@@ -21,6 +22,52 @@ Status Session::loadImage(const uint8_t* bytes, size_t size) {
   photo_ = img.take();
   dropSegmentation();
   return Status::ok();
+}
+
+namespace {
+// The working size for a photo: the photo's own size when "working-pixels"
+// is 0 or the photo is within it, else resize.h's fitToPixels (the largest
+// size with the photo's aspect within the budget, at least 1 pixel a side;
+// a 1 x 40,000 photo under a 1,000-pixel budget becomes 1 x 1,000).
+void workingSizeFor(const ImageRGBA8& photo, const ParamSet& params, int& w, int& h) {
+  const int64_t budget = int64_t(params.get("working-pixels"));
+  w = photo.width;
+  h = photo.height;
+  if (budget > 0) fitToPixels(photo.width, photo.height, budget, w, h);
+}
+
+// A working copy by area averaging, or an empty image when the photo is
+// its own working copy.
+Result<ImageRGBA8> workingCopyFor(const ImageRGBA8& photo, const ParamSet& params) {
+  int w = 0, h = 0;
+  workingSizeFor(photo, params, w, h);
+  if (w == photo.width && h == photo.height) return ImageRGBA8();
+  return resizeArea(photo, w, h);
+}
+
+// Exact integer maps between a size `big` and a smaller size `small` on one
+// axis: the centre of small pixel i lies in big pixel floor((2i+1)*big /
+// (2*small)); big pixel j's centre lies in small pixel floor((2j+1)*small /
+// (2*big)). For small <= big the round trip small -> big -> small is the
+// identity (the centre's image lies within half a small pixel of i + 0.5).
+int toSmall(int j, int big, int small) {
+  return int((2 * int64_t(j) + 1) * small / (2 * int64_t(big)));
+}
+int toBig(int i, int big, int small) {
+  return int((2 * int64_t(i) + 1) * big / (2 * int64_t(small)));
+}
+}  // namespace
+
+void Session::toWorking(int x, int y, int& wx, int& wy) const {
+  const ImageRGBA8& w = working();
+  wx = x < 0 || x >= photo_.width ? -1 : toSmall(x, photo_.width, w.width);
+  wy = y < 0 || y >= photo_.height ? -1 : toSmall(y, photo_.height, w.height);
+}
+
+void Session::toPhoto(int wx, int wy, int& x, int& y) const {
+  const ImageRGBA8& w = working();
+  x = toBig(wx, photo_.width, w.width);
+  y = toBig(wy, photo_.height, w.height);
 }
 
 Status Session::setImage(const uint8_t* rgba, size_t size, int width, int height) {
@@ -46,6 +93,8 @@ Status Session::setImage(const uint8_t* rgba, size_t size, int width, int height
 
 // Everything that belongs to the previous photo.
 void Session::dropSegmentation() {
+  auto work = workingCopyFor(photo_, params_);  // fails only for sizes fitToPixels never gives
+  work_ = work ? work.take() : ImageRGBA8();
   features_ = IntImage();
   givenLabels_ = IntImage();
   labels_ = LabelImage();
@@ -124,13 +173,19 @@ Status Session::applyPreset(const std::string& name) {
   return setParams(values);
 }
 
-// A feature or label map must cover the photo pixel for pixel.
+// A feature or label map must cover the photo or the working copy pixel for
+// pixel.
 Status Session::checkMap(const IntImage& m, const std::string& what) const {
   if (!hasImage()) return invalidArgument("load a photo before its " + what);
-  if (m.width != photo_.width || m.height != photo_.height)
-    return invalidArgument(what + " is " + std::to_string(m.width) + "x" +
-                           std::to_string(m.height) + " but the photo is " +
-                           std::to_string(photo_.width) + "x" + std::to_string(photo_.height));
+  const ImageRGBA8& w = working();
+  if ((m.width != photo_.width || m.height != photo_.height) &&
+      (m.width != w.width || m.height != w.height))
+    return invalidArgument(
+        what + " is " + std::to_string(m.width) + "x" + std::to_string(m.height) +
+        " but the photo is " + std::to_string(photo_.width) + "x" + std::to_string(photo_.height) +
+        (isWorkingCopy()
+             ? " (working copy " + std::to_string(w.width) + "x" + std::to_string(w.height) + ")"
+             : std::string()));
   if (m.values.size() != size_t(m.width) * size_t(m.height))
     return invalidArgument(what + " has the wrong number of values");
   return Status::ok();
@@ -158,34 +213,90 @@ std::string Session::segmenterName() const {
   return hasGivenLabels() ? "labels" : params_.getChoice("method");
 }
 
+// A photo-sized map sampled at the working copy's pixels (each working
+// pixel takes the value of the photo pixel under its centre); a map already
+// at the working size is returned as it is.
+IntImage Session::toWorkingMap(const IntImage& m) const {
+  const ImageRGBA8& w = working();
+  if (m.width == w.width && m.height == w.height) return m;
+  IntImage out;
+  out.width = w.width;
+  out.height = w.height;
+  out.values.resize(size_t(w.width) * size_t(w.height));
+  std::vector<int> col(size_t(w.width));
+  for (int x = 0; x < w.width; ++x) col[size_t(x)] = toBig(x, m.width, w.width);
+  for (int y = 0; y < w.height; ++y) {
+    const int32_t* row = &m.values[size_t(toBig(y, m.height, w.height)) * size_t(m.width)];
+    int32_t* o = &out.values[size_t(y) * size_t(w.width)];
+    for (int x = 0; x < w.width; ++x) o[x] = row[col[size_t(x)]];
+  }
+  return out;
+}
+
 Status Session::segment() {
   if (!hasImage()) return invalidArgument("no photo loaded");
   SegmentTimings t;
   Stopwatch clock;
+  // A new working size ("working-pixels" changed): a new working copy,
+  // committed with the segmentation (on failure the old pair stays).
+  ImageRGBA8 prevWork = work_;
+  {
+    int w = 0, h = 0;
+    workingSizeFor(photo_, params_, w, h);
+    if (w != working().width || h != working().height) {
+      auto work = workingCopyFor(photo_, params_);
+      if (!work) return work.status();
+      work_ = work.take();
+    }
+  }
+  Status s = segmentWorkingCopy(t, clock);
+  if (!s) {
+    work_ = std::move(prevWork);
+    return s;
+  }
+  timings_ = t;
+  return Status::ok();
+}
+
+// segment() on the current working copy. Given labels and features are
+// checked against the photo or working size when set; a working size
+// changed since then is caught here.
+Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock) {
+  const ImageRGBA8& work = working();
+  auto fits = [&](const IntImage& m) {
+    return (m.width == work.width && m.height == work.height) ||
+           (m.width == photo_.width && m.height == photo_.height);
+  };
+  if (hasGivenLabels() && !fits(givenLabels_))
+    return invalidArgument("the label map no longer fits the working copy");
+  if (hasFeatures() && !fits(features_))
+    return invalidArgument("the feature map no longer fits the working copy");
+  IntImage features = hasFeatures() ? toWorkingMap(features_) : IntImage();
   LabelImage labels;
   if (hasGivenLabels()) {
-    labels.width = givenLabels_.width;
-    labels.height = givenLabels_.height;
-    labels.labels = givenLabels_.values;
+    IntImage given = toWorkingMap(givenLabels_);
+    labels.width = given.width;
+    labels.height = given.height;
+    labels.labels = std::move(given.values);
     int32_t mx = -1;
     for (int32_t v : labels.labels) mx = v > mx ? v : mx;
     labels.numRegions = mx + 1;
     relabelConnected(labels);
     WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params_, "the label map"));
   } else {
-    auto seg = wt::segment(photo_, params_);
+    auto seg = wt::segment(work, params_);
     if (!seg) return seg.status();
     labels = seg.take();
   }
   t.segment = clock.lap();
   if (hasFeatures()) {
-    auto split = splitByFeatures(labels, features_);
+    auto split = splitByFeatures(labels, features);
     if (!split) return split.status();
     labels = split.take();
     WT_RETURN_IF_ERROR(
         checkRegionLimit(labels.numRegions, params_, "the feature-split segmentation"));
   }
-  auto graph = buildRegionGraph(labels, photo_, hasFeatures() ? &features_ : nullptr);
+  auto graph = buildRegionGraph(labels, work, hasFeatures() ? &features : nullptr);
   if (!graph) return graph.status();
   WT_RETURN_IF_ERROR(energyParamsFrom(params_).status());
   WT_RETURN_IF_ERROR(annealOptionsFrom(params_).status());
@@ -194,7 +305,6 @@ Status Session::segment() {
   graph_ = graph.take();
   WT_RETURN_IF_ERROR(startOptimisation());
   t.graph = clock.lap();
-  timings_ = t;
   return Status::ok();
 }
 
@@ -222,11 +332,26 @@ Status Session::requireSegmented() const {
 
 Result<int> Session::regionAt(int x, int y) const {
   WT_RETURN_IF_ERROR(requireSegmented());
-  if (x < 0 || y < 0 || x >= labels_.width || y >= labels_.height)
+  if (x < 0 || y < 0 || x >= photo_.width || y >= photo_.height)
     return invalidArgument("point (" + std::to_string(x) + ", " + std::to_string(y) +
-                           ") is outside the " + std::to_string(labels_.width) + "x" +
-                           std::to_string(labels_.height) + " photo");
-  return int(labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)]);
+                           ") is outside the " + std::to_string(photo_.width) + "x" +
+                           std::to_string(photo_.height) + " photo");
+  int wx = 0, wy = 0;
+  toWorking(x, y, wx, wy);
+  return int(labels_.labels[size_t(wy) * size_t(labels_.width) + size_t(wx)]);
+}
+
+// The photo pixel that stands for a region: its first working pixel in
+// raster order, mapped to the photo (which maps back to that pixel).
+bool Session::regionPixel(int region, int& x, int& y) const {
+  const BBox& bb = graph_.bbox[size_t(region)];
+  for (int wy = bb.y0; wy < bb.y1; ++wy)
+    for (int wx = bb.x0; wx < bb.x1; ++wx)
+      if (labels_.labels[size_t(wy) * size_t(labels_.width) + size_t(wx)] == region) {
+        toPhoto(wx, wy, x, y);
+        return true;
+      }
+  return false;
 }
 
 Result<int> Session::fixAt(int x, int y, FixValue v) {
@@ -249,15 +374,10 @@ Status Session::fixRegion(int region, FixValue v) {
   if (region < 0 || region >= graph_.numRegions)
     return invalidArgument("region id " + std::to_string(region) + " is out of range [0, " +
                            std::to_string(graph_.numRegions - 1) + "]");
-  // Its first pixel in raster order stands for it.
-  const BBox& bb = graph_.bbox[size_t(region)];
-  for (int y = bb.y0; y < bb.y1; ++y)
-    for (int x = bb.x0; x < bb.x1; ++x)
-      if (labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)] == region) {
-        auto r = fixAt(x, y, v);
-        return r.status();
-      }
-  return Status(StatusCode::Internal, "region " + std::to_string(region) + " has no pixel");
+  int x = 0, y = 0;
+  if (!regionPixel(region, x, y))
+    return Status(StatusCode::Internal, "region " + std::to_string(region) + " has no pixel");
+  return fixAt(x, y, v).status();
 }
 
 Status Session::setFixes(const std::vector<FixRequest>& list, const std::string& source) {
@@ -274,25 +394,16 @@ Status Session::setFixes(const std::vector<FixRequest>& list, const std::string&
       if (region >= graph_.numRegions)
         return invalidArgument(where + ": region " + std::to_string(region) + " is outside 0.." +
                                std::to_string(graph_.numRegions - 1));
-      const BBox& bb =
-          graph_.bbox[size_t(region)];  // its first pixel in raster order stands for it
-      bool found = false;
-      for (int y = bb.y0; y < bb.y1 && !found; ++y)
-        for (int x = bb.x0; x < bb.x1 && !found; ++x)
-          if (labels_.labels[size_t(y) * size_t(labels_.width) + size_t(x)] == region) {
-            p.x = x;
-            p.y = y;
-            found = true;
-          }
+      regionPixel(region, p.x, p.y);
     } else {
-      if (f.x < 0 || f.y < 0 || f.x >= labels_.width || f.y >= labels_.height)
+      if (f.x < 0 || f.y < 0 || f.x >= photo_.width || f.y >= photo_.height)
         return invalidArgument(where + ": pixel (" + std::to_string(f.x) + ", " +
                                std::to_string(f.y) + ") is outside the " +
-                               std::to_string(labels_.width) + "x" +
-                               std::to_string(labels_.height) + " image");
+                               std::to_string(photo_.width) + "x" + std::to_string(photo_.height) +
+                               " image");
       p.x = f.x;
       p.y = f.y;
-      region = labels_.labels[size_t(p.y) * size_t(labels_.width) + size_t(p.x)];
+      region = regionAt(p.x, p.y).value();
     }
     for (size_t i = 0; i < regions.size(); ++i)
       if (regions[i] == region) {
@@ -377,21 +488,27 @@ void Session::renderResult(ImageRGBA8& out) const {
   }
 }
 
+// At the photo's size: without a working copy the picture is the photo's
+// size already (and the PNG is its bitmap, exactly as before working
+// copies existed); with one, both are drawn from the traced paths at the
+// photo's size.
 Result<std::vector<uint8_t>> Session::exportPng() const {
   auto pic = picture();
   if (!pic) return pic.status();
-  return picturePng(pic.value());
+  if (!isWorkingCopy()) return picturePng(pic.value());
+  return picturePngAt(pic.value(), params_, photo_.width, photo_.height);
 }
 
 Result<std::string> Session::exportSvg() const {
   auto pic = picture();
   if (!pic) return pic.status();
-  return pictureSvg(pic.value(), params_);
+  if (!isWorkingCopy()) return pictureSvg(pic.value(), params_);
+  return pictureSvgAt(pic.value(), params_, photo_.width, photo_.height);
 }
 
 void Session::renderSegments(ImageRGBA8& out) const {
   if (!isSegmented()) return;
-  out = photo_;
+  out = working();
   drawBoundaries(out, labels_.labels, Rgb8{230, 20, 20}, true);
 }
 

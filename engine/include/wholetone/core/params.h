@@ -90,6 +90,16 @@ const Preset* findPreset(const std::string& name);
 std::vector<std::pair<std::string, double>> presetValues(const Preset& preset);
 Status applyPreset(const std::string& name, ParamSet& params);
 
+// Defaults of the interactive surfaces - the studio, the element and the JS
+// API, all of which drive the wasm Session - where they differ from the
+// registry's (the CLI's): those surfaces optimise a working copy of about a
+// megapixel so a slider answers within a frame, while the CLI keeps every
+// pixel unless told otherwise. The wasm Session starts from these values,
+// and the JSON gives them as "interactiveDefault" on their rows.
+const std::vector<std::pair<const char*, double>>& interactiveDefaults();
+// The value interactive surfaces start from (interactiveDefaults, else def).
+double interactiveDefault(const ParamSpec& spec);
+
 // The registry and presets as JSON (for `params --json` and paramSpecs()).
 std::string paramSpecsJson();
 

@@ -13,6 +13,16 @@
 // at the next segment(), "picture" ones only change the finished picture,
 // "export" ones only the traced SVG.
 //
+// Working copy (issue 15): the pipeline runs on a copy of the photo of at
+// most "working-pixels" pixels (0: the photo itself), made by area
+// averaging (imgproc/resize.h) with the photo's aspect. Every coordinate in
+// this interface is a *photo* coordinate: fixes, regionAt, fix lists and
+// their pixels are kept in the photo's pixels, so they survive a change of
+// the working size; exports come at the photo's size (or its print size).
+// The photo <-> working maps are exact integer maps (see toWorking):
+// a working pixel's centre maps to a photo pixel that maps back to it.
+// Feature and label maps may come at the photo's size or the working size.
+//
 // Fixes (section 6) are stored as pixel positions, so they survive a new
 // segmentation (each fix pins the region under its pixel). Fixes that are
 // part of the problem from the start - those in place at segment(), or a
@@ -32,6 +42,7 @@
 #include "wholetone/core/image.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
+#include "wholetone/core/stopwatch.h"
 #include "wholetone/threshold/anneal.h"
 #include "wholetone/threshold/fixes.h"
 #include "wholetone/threshold/postprocess.h"
@@ -59,7 +70,18 @@ class Session {
   Status loadImage(const uint8_t* bytes, size_t size);
   Status setImage(const uint8_t* rgba, size_t size, int width, int height);
   bool hasImage() const { return photo_.width > 0; }
+  // The photo as decoded (EXIF orientation applied), full size.
   const ImageRGBA8& photo() const { return photo_; }
+  // The copy the pipeline works on (the photo itself when it is within
+  // "working-pixels"); labels, graph and renders are at its size. Rebuilt
+  // from the photo at segment() when "working-pixels" changed.
+  const ImageRGBA8& working() const { return work_.width > 0 ? work_ : photo_; }
+  bool isWorkingCopy() const { return work_.width > 0; }
+  // Photo <-> working coordinates (integer, exact round trip working ->
+  // photo -> working). toWorking of a point outside the photo is outside
+  // the working copy.
+  void toWorking(int x, int y, int& wx, int& wy) const;
+  void toPhoto(int wx, int wy, int& x, int& y) const;
 
   // ---- parameters -----------------------------------------------------------
   Status setParam(const std::string& name, double value);
@@ -71,8 +93,10 @@ class Session {
   Status applyPreset(const std::string& name);
 
   // ---- high-level features (paper section 2) ----------------------------------
-  // A map the size of the photo (any integer per pixel; negative = no
-  // feature, see region_graph.h). Takes effect at the next segment().
+  // A map the size of the photo or of the working copy (any integer per
+  // pixel; negative = no feature, see region_graph.h); a photo-sized map is
+  // sampled at each working pixel's photo pixel. Takes effect at the next
+  // segment().
   // clearFeatures() drops it.
   Status setFeatures(const IntImage& features);
   void clearFeatures();
@@ -80,7 +104,7 @@ class Session {
   const IntImage& features() const { return features_; }
 
   // ---- given labels (instead of a segmenter) ------------------------------------
-  // A label map the size of the photo (non-negative ids, e.g. a label PNG
+  // A label map the size of the photo or the working copy (non-negative ids, e.g. a label PNG
   // written by `segment -o`): segment() uses it, relabelled into 4-connected
   // regions, instead of running the segmenter. clearLabels() goes back to
   // the segmenter.
@@ -131,8 +155,13 @@ class Session {
   Result<Picture> picture() const;
   // That picture as RGBA (black and white, edge lines drawn).
   void renderResult(ImageRGBA8& out) const;
+  // Exports at the photo's full size: the working-size picture when there
+  // is no working copy (the bitmap itself, exactly), else rendered from its
+  // traced paths at the photo's size (postprocess.h picturePngAt); the SVG's
+  // coordinates are the photo's pixels (or millimetres, "physical-width").
   Result<std::vector<uint8_t>> exportPng() const;
   Result<std::string> exportSvg() const;
+  // The views below are at the working size.
   // The photo with region boundaries drawn in red (the "segments" view).
   void renderSegments(ImageRGBA8& out) const;
   // Each region in its mean colour (what the optimiser sees).
@@ -144,11 +173,15 @@ class Session {
  private:
   Status requireSegmented() const;
   Status checkMap(const IntImage& m, const std::string& what) const;
+  IntImage toWorkingMap(const IntImage& m) const;
+  Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock);
+  bool regionPixel(int region, int& x, int& y) const;
   Status startOptimisation();
   Status applyChanges(const std::vector<std::string>& names);
   void dropSegmentation();
 
   ImageRGBA8 photo_;
+  ImageRGBA8 work_;  // empty: the photo is its own working copy
   ParamSet params_;
   IntImage features_, givenLabels_;
   LabelImage labels_;
