@@ -70,11 +70,26 @@
 //                                                   not atomic: on an error part-way the
 //                                                   page keeps its own state and says so
 // Replies and events (worker -> page)
-//   ready      {version, params}                    once, when the module is up (id 0)
-//   loaded     {width, height, pixels}              the photo (RGBA)
-//   segmented  {regions, edges, ms}
+//   ready      {version, params}                    once, when the module is up (id 0);
+//                                                   params = paramSpecs() with each
+//                                                   row's default replaced by its
+//                                                   interactiveDefault where it has one
+//                                                   (the worker's session starts there)
+//   loaded     {width, height, workingWidth, workingHeight, pixels}
+//                                                   width x height: the photo (EXIF
+//                                                   orientation applied); pixels: its
+//                                                   working copy (RGBA, workingWidth x
+//                                                   workingHeight, at most the
+//                                                   "working-pixels" parameter)
+//   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
-//   frame      {width, height, pixels, view}        an image to draw (transferred copy)
+//   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
+//                                                   the working size
+// Coordinates: every x, y in requests and replies (fix, fixed, restore's
+// fixes) is in the photo's pixels, whatever the working size, so fixes
+// survive a change of "working-pixels". Feature maps (setFeatures) may be
+// the photo's size or the working size. Exports (export) come at the
+// photo's full size.
 //   fixed      {region, value, fixes}               fixes: [{x, y, value}]
 //   features   {width, height, values}              a decoded feature map (Int32 buffer)
 //   snapshot   {assignment: ArrayBuffer | null, regions}

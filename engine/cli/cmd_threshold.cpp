@@ -96,14 +96,19 @@ Status runThreshold(const Args& a) {
   if (!picture) return picture.status();
   const double postMs = clock.lap();
   if (a.has("svg")) {
-    auto svg = pictureSvg(picture.value(), s.params());
+    auto svg = s.exportSvg(picture.value());  // at the photo's size
     if (!svg) return svg.status();
     WT_RETURN_IF_ERROR(writeText(a.get("svg"), svg.value()));
   }
   const double vectorMs = clock.lap();
 
-  // Output: every pixel of region i drawn in b_i (after post-processing).
-  if (a.has("o")) WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), picturePng(picture.value())));
+  // Output: every pixel of region i drawn in b_i (after post-processing),
+  // at the photo's size (drawn from the traced paths with --working-pixels).
+  if (a.has("o")) {
+    auto png = s.exportPng(picture.value());
+    if (!png) return png.status();
+    WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), png.value()));
+  }
   if (a.has("trace")) WT_RETURN_IF_ERROR(writeText(a.get("trace"), trace));
   if (a.has("dump-graph")) WT_RETURN_IF_ERROR(writeText(a.get("dump-graph"), regionGraphJson(s)));
   const double writeMs = clock.lap();

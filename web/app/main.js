@@ -347,16 +347,26 @@ function offerDownscale(bytes, name) {
 async function afterLoad(loaded, name) {
   clearError();
   $('downscale-offer').hidden = true;
-  state.width = loaded.width;
+  state.width = loaded.width; // the photo: every coordinate (fixes, features) is in its pixels
   state.height = loaded.height;
+  state.workingWidth = loaded.workingWidth; // the working copy: frames and views
+  state.workingHeight = loaded.workingHeight;
   state.fixes = [];
   await featuresForNewPhoto();
   drawMarks();
   updateFixCount();
-  if (state.view === 'original') drawFrame(Object.assign({ view: 'original' }, loaded));
-  status(`${name}: ${loaded.width}×${loaded.height}. Segmenting…`);
+  if (state.view === 'original')
+    drawFrame({
+      view: 'original',
+      width: loaded.workingWidth,
+      height: loaded.workingHeight,
+      pixels: loaded.pixels,
+    });
+  status(`${name}: ${sizeText()}. Segmenting…`);
   segment();
-  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded })); // viewport, abstraction
+  // For the viewport and the abstraction: the working copy's pixels and size.
+  const detail = { width: loaded.workingWidth, height: loaded.workingHeight, pixels: loaded.pixels };
+  document.dispatchEvent(new CustomEvent('wholetone:photo', { detail }));
 }
 async function segment() {
   const t0 = performance.now();
@@ -364,7 +374,10 @@ async function segment() {
   try {
     chart.reset();
     const r = await call('segment', {});
-    status(`${r.regions} regions (${r.ms.toFixed(0)} ms). Optimising…`);
+    state.workingWidth = r.workingWidth; // "working-pixels" may have changed
+    state.workingHeight = r.workingHeight;
+    drawMarks();
+    status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
       pendingFixes.photo &&
@@ -418,18 +431,31 @@ function onProgress(p) {
   status(
     `T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
       `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
-      ` · ${p.steps} steps · ${phase}`,
+      ` · ${p.steps} steps · ${phase}` +
+      (hasWorkingCopy() ? ` · ${sizeText()}` : ''),
   );
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
   count('progress');
 }
 
+// "working at 1154×866 of 4000×3000" (or just the photo's size when it is
+// its own working copy).
+const hasWorkingCopy = () =>
+  Boolean(state.workingWidth) && (state.workingWidth !== state.width || state.workingHeight !== state.height);
+function sizeText() {
+  const photo = `${state.width}×${state.height}`;
+  return hasWorkingCopy() ? `working at ${state.workingWidth}×${state.workingHeight} of ${photo}` : photo;
+}
+
 // ---- fixes ------------------------------------------------------------------------
+// A pointer position in the photo's pixels (the picture shows the working
+// copy; fixes and features are kept in photo coordinates).
 function imagePoint(ev) {
   const r = view.getBoundingClientRect();
+  const clamp = (v, n) => Math.max(0, Math.min(n - 1, v));
   return {
-    x: Math.floor(((ev.clientX - r.left) / r.width) * view.width),
-    y: Math.floor(((ev.clientY - r.top) / r.height) * view.height),
+    x: clamp(Math.floor(((ev.clientX - r.left) / r.width) * state.width), state.width),
+    y: clamp(Math.floor(((ev.clientY - r.top) / r.height) * state.height), state.height),
   };
 }
 async function fixAt(x, y, value) {
@@ -448,9 +474,11 @@ function drawMarks() {
   const ctx = marks.getContext('2d');
   ctx.clearRect(0, 0, marks.width, marks.height);
   const rad = Math.max(3, Math.round(Math.min(marks.width, marks.height) / 80));
+  const sx = marks.width / (state.width || marks.width),
+    sy = marks.height / (state.height || marks.height); // photo -> working pixels
   for (const f of state.fixes) {
     ctx.beginPath();
-    ctx.arc(f.x + 0.5, f.y + 0.5, rad, 0, 2 * Math.PI);
+    ctx.arc((f.x + 0.5) * sx, (f.y + 0.5) * sy, rad, 0, 2 * Math.PI);
     ctx.fillStyle = f.value === 'black' ? '#000' : '#fff';
     ctx.fill();
     ctx.lineWidth = Math.max(1, rad / 3);
@@ -659,6 +687,7 @@ for (const r of document.querySelectorAll('input[name=view]')) {
 }
 $('export-png').addEventListener('click', async () => {
   try {
+    if (hasWorkingCopy()) status(`Rendering the PNG at ${state.width}×${state.height}…`);
     const r = await call('export', { format: 'png' });
     download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-wholetone.png`);
   } catch (err) {
@@ -667,6 +696,7 @@ $('export-png').addEventListener('click', async () => {
 });
 $('export-svg').addEventListener('click', async () => {
   try {
+    if (hasWorkingCopy()) status(`Tracing the SVG at ${state.width}×${state.height}…`);
     const r = await call('export', { format: 'svg' });
     download(new Blob([r.text], { type: r.mime }), `${baseName()}-wholetone.svg`);
   } catch (err) {

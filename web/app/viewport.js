@@ -5,7 +5,9 @@
 // the light/dark background, kept in localStorage ("wholetone-ui").
 //
 // Every canvas inside .canvas-wrap (the picture, the fix marks, overlays
-// added later) is laid out the same way: CSS size = image pixels, moved and
+// added later) is laid out the same way: CSS size = the picture's pixels
+// (the working copy's size; an overlay with more pixels, such as the
+// photo-sized feature overlay, is drawn into the same box), moved and
 // scaled by one transform. getBoundingClientRect() includes that transform,
 // so main.js's click-to-fix mapping stays exact at any zoom. While panning,
 // pointer and click events are stopped before they reach the picture, so a
@@ -70,8 +72,8 @@ export function initViewport() {
     clampPan();
     const t = `translate(${tx}px, ${ty}px) scale(${scale})`;
     for (const c of wrap.querySelectorAll(':scope > canvas')) {
-      c.style.width = `${c.width}px`;
-      c.style.height = `${c.height}px`;
+      c.style.width = `${imgW()}px`;
+      c.style.height = `${imgH()}px`;
       c.style.transform = t;
       c.style.imageRendering = scale > 1 ? 'pixelated' : 'auto';
     }

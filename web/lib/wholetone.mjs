@@ -121,7 +121,11 @@ export function createWholetone(options = {}) {
 
   const api = {
     ready,
-    // Decodes a photo (or takes decoded RGBA). Resolves {width, height}; a
+    // Decodes a photo (EXIF orientation applied) or takes decoded RGBA.
+    // Resolves {width, height, workingWidth, workingHeight}: the photo's size
+    // (every coordinate, e.g. of fix(), is in its pixels; exports come at
+    // this size) and the size the optimiser works at and frames come in
+    // (the "working-pixels" parameter, about a megapixel by default). A
     // failure keeps the previous photo.
     async load(source) {
       if (client.failure) throw client.failure;
@@ -129,7 +133,12 @@ export function createWholetone(options = {}) {
       const r = s.bytes
         ? await call('load', { bytes: s.bytes }, [s.bytes])
         : await call('setImage', { pixels: s.pixels, width: s.width, height: s.height }, [s.pixels]);
-      return { width: r.width, height: r.height };
+      return {
+        width: r.width,
+        height: r.height,
+        workingWidth: r.workingWidth,
+        workingHeight: r.workingHeight,
+      };
     },
     // Registry parameters {name: value} (numbers, or strings as on the CLI,
     // e.g. {method: 'slic'}); validated together, all or nothing. Each takes
@@ -148,11 +157,17 @@ export function createWholetone(options = {}) {
     },
     // Segments with the current parameters (after applying `params`, if
     // given), builds the region graph and starts the optimiser. Resolves
-    // {regions, edges, ms}.
+    // {regions, edges, ms, workingWidth, workingHeight}.
     async segment(params) {
       if (params && Object.keys(params).length) await api.setParams(params);
       const r = await call('segment', {});
-      return { regions: r.regions, edges: r.edges, ms: r.ms };
+      return {
+        regions: r.regions,
+        edges: r.edges,
+        ms: r.ms,
+        workingWidth: r.workingWidth,
+        workingHeight: r.workingHeight,
+      };
     },
     // Runs (or resumes) the optimiser until it converges; resolves with the
     // final progress {temperature, energy, best, steps, visits, phase, done}.

@@ -61,7 +61,7 @@
       send(
         'frame',
         id,
-        { width: session.width(), height: session.height(), view: v, pixels: pixels.buffer },
+        { width: session.workingWidth(), height: session.workingHeight(), view: v, pixels: pixels.buffer },
         [pixels.buffer],
       );
     }
@@ -144,7 +144,7 @@
       segment(msg) {
         running = false;
         const r = session.segment();
-        send('segmented', msg.id, r);
+        send('segmented', msg.id, Object.assign(r, sizes()));
         if (view !== 'result') sendFrame(0);
         start();
       },
@@ -257,8 +257,8 @@
             env.lanes.run(
               {
                 pixels: photo.buffer.slice(0),
-                width: session.width(),
-                height: session.height(),
+                width: session.workingWidth(),
+                height: session.workingHeight(),
                 style: msg.style,
                 values,
                 lane,
@@ -371,7 +371,7 @@
     function laneCount(values) {
       if (!env || !env.lanes || env.lanes.count <= 1 || lanesBroken) return 1;
       if (values['growth-threads'] !== undefined) return 1;
-      const pixels = session.width() * session.height();
+      const pixels = session.workingWidth() * session.workingHeight();
       return Math.max(1, Math.min(env.lanes.count, Math.floor(8e6 / Math.max(1, pixels))));
     }
     function int32From(buf, what) {
@@ -379,11 +379,19 @@
         throw new Error(`${what} must be an ArrayBuffer of 32-bit ids`);
       return new Int32Array(buf);
     }
+    // The photo's size (every coordinate in the protocol is the photo's) and
+    // the working copy's, whose pixels these are.
+    function sizes() {
+      return {
+        width: session.width(),
+        height: session.height(),
+        workingWidth: session.workingWidth(),
+        workingHeight: session.workingHeight(),
+      };
+    }
     function sendFrameOriginal(id, type) {
       const pixels = session.render('original');
-      send(type, id, { width: session.width(), height: session.height(), pixels: pixels.buffer }, [
-        pixels.buffer,
-      ]);
+      send(type, id, Object.assign(sizes(), { pixels: pixels.buffer }), [pixels.buffer]);
     }
 
     return {
@@ -402,8 +410,14 @@
           send('error', msg && msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
         }
       },
+      // The registry as the page sees it: this worker's session starts from
+      // the interactive defaults (params.h interactiveDefaults, e.g. a working
+      // copy of about a megapixel), so they are the defaults the page shows.
       ready() {
-        send('ready', 0, { version: Module.version(), params: Module.paramSpecs() });
+        const specs = Module.paramSpecs();
+        for (const p of specs.params)
+          if (p.interactiveDefault !== undefined) p.default = p.interactiveDefault;
+        send('ready', 0, { version: Module.version(), params: specs });
       },
       isRunning() {
         return running;

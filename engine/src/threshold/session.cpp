@@ -495,15 +495,23 @@ void Session::renderResult(ImageRGBA8& out) const {
 Result<std::vector<uint8_t>> Session::exportPng() const {
   auto pic = picture();
   if (!pic) return pic.status();
-  if (!isWorkingCopy()) return picturePng(pic.value());
-  return picturePngAt(pic.value(), params_, photo_.width, photo_.height);
+  return exportPng(pic.value());
 }
 
 Result<std::string> Session::exportSvg() const {
   auto pic = picture();
   if (!pic) return pic.status();
-  if (!isWorkingCopy()) return pictureSvg(pic.value(), params_);
-  return pictureSvgAt(pic.value(), params_, photo_.width, photo_.height);
+  return exportSvg(pic.value());
+}
+
+Result<std::vector<uint8_t>> Session::exportPng(const Picture& pic) const {
+  if (!isWorkingCopy()) return picturePng(pic);
+  return picturePngAt(pic, params_, photo_.width, photo_.height);
+}
+
+Result<std::string> Session::exportSvg(const Picture& pic) const {
+  if (!isWorkingCopy()) return pictureSvg(pic, params_);
+  return pictureSvgAt(pic, params_, photo_.width, photo_.height);
 }
 
 void Session::renderSegments(ImageRGBA8& out) const {

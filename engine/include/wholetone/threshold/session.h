@@ -161,6 +161,9 @@ class Session {
   // coordinates are the photo's pixels (or millimetres, "physical-width").
   Result<std::vector<uint8_t>> exportPng() const;
   Result<std::string> exportSvg() const;
+  // The same for a picture() already made (the CLI times the stages).
+  Result<std::vector<uint8_t>> exportPng(const Picture& pic) const;
+  Result<std::string> exportSvg(const Picture& pic) const;
   // The views below are at the working size.
   // The photo with region boundaries drawn in red (the "segments" view).
   void renderSegments(ImageRGBA8& out) const;
