@@ -25,7 +25,7 @@
 namespace wt::cli {
 namespace {
 
-const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "energy", "anneal",
+const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "working", "energy", "anneal",
                                           "post",           "trace",  "threads"};
 
 // Prefixes a failed status with the file it came from.

@@ -202,7 +202,9 @@ function buildControls(specs) {
     parent.append(d);
     return d;
   };
-  // Photo: the parameters that apply to the next photo (decoding limits).
+  // Photo: the working size (the "working" group) in view, then the
+  // parameters that apply to the next photo (decoding limits).
+  shown.filter((s) => s.group === 'working').forEach((s) => add($('photo-controls'), s));
   const limits = details($('photo-controls'), 'Limits');
   shown.filter(nextPhoto).forEach((s) => add(limits, s));
   // Segmentation: the segmenter, each segmenter's own parameters (shown while
@@ -213,7 +215,7 @@ function buildControls(specs) {
   shown.filter((s) => s.methods.length > 0).forEach((s) => add(seg, s));
   const segMore = details(seg, 'Advanced');
   shown
-    .filter((s) => resegments(s) && s.methods.length === 0 && s !== method)
+    .filter((s) => resegments(s) && s.methods.length === 0 && s !== method && s.group !== 'working')
     .forEach((s) => add(segMore, s));
   // Style, optimiser, post-processing, vector options.
   shown.filter((s) => s.group === 'energy').forEach((s) => add($('energy-controls'), s));

@@ -24,7 +24,7 @@ const std::vector<ParamSpec> kParams = {
    ParamApply::Load, "", ""},
   {"working-pixels", T::Int, 0, 0, 400e6, 1e5, "Working size (pixels)",
    "Optimise a copy of at most this many pixels (area-averaged; 0: the photo itself); "
-   "exports stay at the photo's full size.", "limits", "",
+   "exports stay at the photo's full size.", "working", "",
    ParamApply::Segment, "", ""},
   {"max-regions", T::Int, 1e6, 1, 50e6, 1e5, "Maximum regions",
    "Segmentations (after feature splits) with more regions than this are refused; raise a "
