@@ -353,6 +353,7 @@ async function afterLoad(loaded, name) {
   state.height = loaded.height;
   state.workingWidth = loaded.workingWidth; // the working copy: frames and views
   state.workingHeight = loaded.workingHeight;
+  applyBrushRadius();
   state.fixes = [];
   await featuresForNewPhoto();
   drawMarks();
@@ -379,6 +380,7 @@ async function segment() {
     state.workingWidth = r.workingWidth; // "working-pixels" may have changed
     state.workingHeight = r.workingHeight;
     drawMarks();
+    applyBrushRadius();
     status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
@@ -1000,8 +1002,14 @@ $('paint-mode').addEventListener('change', (e) => {
   document.body.classList.toggle('painting', e.target.checked);
 });
 $('eraser').addEventListener('change', (e) => painter.setEraser(e.target.checked));
-$('brush-size').addEventListener('input', (e) => painter.setRadius(Number(e.target.value)));
-painter.setRadius(Number($('brush-size').value));
+// The brush size is in the picture's (working copy's) pixels; the painter
+// paints the photo-sized map, so it gets the radius in photo pixels.
+function applyBrushRadius() {
+  const scale = state.workingWidth ? state.width / state.workingWidth : 1;
+  painter.setRadius(Number($('brush-size').value) * scale);
+}
+$('brush-size').addEventListener('input', applyBrushRadius);
+applyBrushRadius();
 $('show-features').addEventListener('change', (e) => painter.setVisible(e.target.checked));
 $('clear-features').addEventListener('click', async () => {
   if (!painter.hasFeatures()) return;
