@@ -21,9 +21,11 @@ else()
 endif()
 
 add_library(wt_engine STATIC
-  # core: status, image types and I/O, colour, deterministic maths, JSON, the parameter registry
+  # core: status, image types and I/O, EXIF orientation, colour, deterministic maths, JSON,
+  # the parameter registry
   src/core/color.cpp
   src/core/detmath.cpp
+  src/core/exif.cpp
   src/core/image_io.cpp
   src/core/json.cpp
   src/core/params.cpp

@@ -1,8 +1,13 @@
 // api-post.js - JS-side conveniences of the embind module. Embind functions
 // demand an exact argument count; these wrappers make trailing options
 // optional and are the names the worker and tests call.
-Module['decodeImage'] = function (bytes, maxPixels) {
-  return Module['decodeImageRaw'](bytes, maxPixels === undefined ? null : maxPixels);
+// decodeImage(bytes, maxPixels?, orientation?) -> {width, height, pixels,
+// orientation, oriented, warning}: orientation 'apply' (default) turns the
+// pixels as the EXIF Orientation tag says, 'ignore' keeps them as stored;
+// warning is one line (malformed EXIF, ignored) or null.
+Module['decodeImage'] = function (bytes, maxPixels, orientation) {
+  const opt = (v) => (v === undefined ? null : v);
+  return Module['decodeImageRaw'](bytes, opt(maxPixels), opt(orientation));
 };
 // Calls run(cb) with a progress callback for the engine: onProgress wrapped
 // so that an exception from it is kept and thrown after the engine returns,

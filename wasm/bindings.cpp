@@ -80,15 +80,30 @@ val featuresToJs(const wt::IntImage& f) {
   return o;
 }
 
-wt::DecodeLimits limitsFrom(const val& maxPixels) {
-  wt::DecodeLimits limits;
+// decodeImage's options: maxPixels (a number, or undefined/null for the
+// default) and orientation ('apply' | 'ignore', or undefined/null: apply).
+wt::DecodeOptions decodeOptionsFromJs(const val& maxPixels, const val& orientation) {
+  wt::ParamSet p;
   if (!maxPixels.isUndefined() && !maxPixels.isNull()) {
     if (!maxPixels.isNumber()) throwJsError("maxPixels must be a number");
-    wt::ParamSet p;
     throwIfError(p.set("max-pixels", maxPixels.as<double>()));
-    limits.maxPixels = int64_t(p.get("max-pixels"));
   }
-  return limits;
+  if (!orientation.isUndefined() && !orientation.isNull()) {
+    if (!orientation.isString()) throwJsError("orientation must be 'apply' or 'ignore'");
+    throwIfError(p.setFromString("orientation", orientation.as<std::string>()));
+  }
+  return wt::decodeOptionsFrom(p);
+}
+
+// A decode's notes on a JS object: orientation (the file's EXIF tag, 0 for
+// none), oriented (the pixels were turned) and warning (one line, or null).
+void setNotes(val& o, const wt::DecodeNotes& n) {
+  o.set("orientation", n.orientation);
+  o.set("oriented", n.oriented);
+  if (n.warning.empty())
+    o.set("warning", val::null());
+  else
+    o.set("warning", n.warning);
 }
 
 val paramSpecs() {
@@ -106,16 +121,28 @@ val probeImage(const val& data) {
     o.set("height", info.value().height);
     o.set("channels", info.value().channels);
     o.set("bitsPerChannel", info.value().is16Bit ? 16 : 8);
+    o.set("orientation", info.value().orientation);
+    o.set("displayWidth", info.value().displayWidth);
+    o.set("displayHeight", info.value().displayHeight);
+    if (info.value().exifWarning.empty())
+      o.set("exifWarning", val::null());
+    else
+      o.set("exifWarning", info.value().exifWarning);
     return o;
   });
 }
 
-val decodeImage(const val& data, const val& maxPixels) {
+// {width, height, pixels, orientation, oriented, warning}.
+val decodeImage(const val& data, const val& maxPixels, const val& orientation) {
   return guarded([&] {
     std::vector<uint8_t> bytes = bytesFromJs(data);
-    auto img = wt::decodeImage(bytes.data(), bytes.size(), limitsFrom(maxPixels));
+    wt::DecodeNotes notes;
+    auto img = wt::decodeImage(bytes.data(), bytes.size(),
+                               decodeOptionsFromJs(maxPixels, orientation), &notes);
     throwIfError(img.status());
-    return imageToJs(img.value());
+    val o = imageToJs(img.value());
+    setNotes(o, notes);
+    return o;
   });
 }
 
@@ -449,6 +476,17 @@ val runAbstraction(wt::AbstractSession& a, const val& onProgress,
   auto report = wt::abstractionReportJson(a);
   throwIfError(report.status());
   o.set("report", val::global("JSON").call<val>("parse", report.value()));
+  // Decoding warnings of the photo and the reference (malformed EXIF), or null.
+  std::string warning;
+  for (const auto& [what, notes] :
+       {std::pair<const char*, const wt::DecodeNotes*>{"photo", &a.photoNotes()},
+        {"reference image", &a.referenceNotes()}})
+    if (!notes->warning.empty())
+      warning += (warning.empty() ? "" : "; ") + std::string(what) + ": " + notes->warning;
+  if (warning.empty())
+    o.set("warning", val::null());
+  else
+    o.set("warning", warning);
   return o;
 }
 
@@ -465,11 +503,17 @@ val abstractFree(const val& photo, const val& style, const val& values, const va
 // that wrong types are errors with a message rather than silent zeros.
 class SessionJs {
  public:
-  void loadImage(const val& bytes) {
-    guarded([&] {
+  // Decodes the photo (limit and orientation from the session's parameters);
+  // returns {width, height, orientation, oriented, warning}.
+  val loadImage(const val& bytes) {
+    return guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(bytes);
       throwIfError(s_.loadImage(b.data(), b.size()));
-      return 0;
+      val o = val::object();
+      o.set("width", s_.photo().width);
+      o.set("height", s_.photo().height);
+      setNotes(o, s_.loadNotes());
+      return o;
     });
   }
   void setImage(const val& rgba, const val& w, const val& h) {
@@ -659,9 +703,7 @@ class SessionJs {
   void useLabels(const val& bytes) {
     guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(bytes);
-      wt::DecodeLimits limits;
-      limits.maxPixels = int64_t(s_.params().get("max-pixels"));
-      auto l = wt::decodeIntImage(b.data(), b.size(), limits);
+      auto l = wt::decodeIntImage(b.data(), b.size(), wt::decodeOptionsFrom(s_.params()));
       throwIfError(l.status());
       throwIfError(s_.useLabels(l.value()));
       return 0;
@@ -686,16 +728,18 @@ class SessionJs {
     });
   }
   // Decodes a label image (PNG/JPEG...; 16-bit grey keeps its ids, colours
-  // become 0xRRGGBB keys) and makes it the feature map. {width, height, values}.
+  // become 0xRRGGBB keys; oriented as the photo is) and makes it the feature
+  // map. {width, height, values, orientation, oriented, warning}.
   val loadFeatures(const val& bytes) {
     return guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(bytes);
-      wt::DecodeLimits limits;
-      limits.maxPixels = int64_t(s_.params().get("max-pixels"));
-      auto f = wt::decodeIntImage(b.data(), b.size(), limits);
+      wt::DecodeNotes notes;
+      auto f = wt::decodeIntImage(b.data(), b.size(), wt::decodeOptionsFrom(s_.params()), &notes);
       throwIfError(f.status());
       throwIfError(s_.setFeatures(f.value()));
-      return featuresToJs(f.value());
+      val o = featuresToJs(f.value());
+      setNotes(o, notes);
+      return o;
     });
   }
   void clearFeatures() { s_.clearFeatures(); }

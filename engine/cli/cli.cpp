@@ -138,14 +138,21 @@ Status writeText(const std::string& path, const std::string& text) {
 }
 
 Result<IntImage> loadMapFor(const std::string& path, const char* what, const ImageRGBA8& photo,
-                            const DecodeLimits& limits) {
-  auto m = loadIntImageFile(path, limits);
+                            const DecodeOptions& options) {
+  DecodeNotes notes;
+  auto m = loadIntImageFile(path, options, &notes);
   if (!m) return m.status();
+  printDecodeWarning(path, notes);
   if (m.value().width != photo.width || m.value().height != photo.height)
     return invalidArgument(path + ": " + what + " is " + std::to_string(m.value().width) + "x" +
                            std::to_string(m.value().height) + " but the image is " +
                            std::to_string(photo.width) + "x" + std::to_string(photo.height));
   return m;
+}
+
+void printDecodeWarning(const std::string& path, const DecodeNotes& notes) {
+  if (!notes.warning.empty())
+    std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), notes.warning.c_str());
 }
 
 int64_t peakMemoryBytes() {

@@ -72,10 +72,14 @@ Result<double> numberOption(const Args& a, const std::string& name, double def, 
 Status writeText(const std::string& path, const std::string& text);
 
 // A label, feature or ground-truth map file for `photo`: decoded with the
-// limits, and refused unless it has the photo's size ("PATH: WHAT is WxH but
-// the image is WxH").
+// options (oriented as the photo is), and refused unless it has the photo's
+// size ("PATH: WHAT is WxH but the image is WxH"). Warnings are printed.
 Result<IntImage> loadMapFor(const std::string& path, const char* what, const ImageRGBA8& photo,
-                            const DecodeLimits& limits);
+                            const DecodeOptions& options);
+
+// A decode's warning (malformed EXIF, ignored) as one line on stderr:
+// "warning: PATH: MESSAGE". Nothing when there is none.
+void printDecodeWarning(const std::string& path, const DecodeNotes& notes);
 
 // For the reports: peak memory in bytes (the resident set natively; the
 // linear memory in wasm, which only grows) and the process's CPU time in ms.

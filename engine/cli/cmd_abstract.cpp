@@ -31,16 +31,18 @@ Status runAbstract(const Args& args) {
   if (args.has("palette-from") && style != AbstractStyle::Palette)
     return invalidArgument("--palette-from is only used by --style palette");
 
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(s.params().get("max-pixels"));
+  const DecodeOptions options = decodeOptionsFrom(s.params());
+  DecodeNotes notes;
   Stopwatch clock;
-  auto photo = loadImageFile(args.positional[0], limits);
+  auto photo = loadImageFile(args.positional[0], options, &notes);
   if (!photo) return photo.status();
+  printDecodeWarning(args.positional[0], notes);
   WT_RETURN_IF_ERROR(s.setImage(photo.take()));
   const double decodeMs = clock.lap();
   if (args.has("palette-from")) {
-    auto ref = loadImageFile(args.get("palette-from"), limits);
+    auto ref = loadImageFile(args.get("palette-from"), options, &notes);
     if (!ref) return Status(ref.status().code(), "--palette-from: " + ref.status().message());
+    printDecodeWarning(args.get("palette-from"), notes);
     WT_RETURN_IF_ERROR(s.setReference(ref.take()));
   }
 

@@ -18,9 +18,10 @@ namespace {
 
 Result<ImageRGBA8> loadInput(const Args& a) {
   if (a.positional.empty()) return invalidArgument("missing IMAGE argument");
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(a.params.get("max-pixels"));
-  return loadImageFile(a.positional[0], limits);
+  DecodeNotes notes;
+  auto img = loadImageFile(a.positional[0], decodeOptionsFrom(a.params), &notes);
+  if (img) printDecodeWarning(a.positional[0], notes);
+  return img;
 }
 
 Status runResize(const Args& a) {

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli.h"
+#include "wholetone/core/exif.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
 
@@ -16,21 +17,34 @@ Status runInfo(const Args& a) {
   auto info = probeImage(bytes.value().data(), bytes.value().size());
   if (!info) return Status(info.status().code(), path + ": " + info.status().message());
   // Decode too, so truncated files are reported here rather than later.
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(a.params.get("max-pixels"));
-  auto img = decodeImage(bytes.value().data(), bytes.value().size(), limits);
+  const DecodeOptions options = decodeOptionsFrom(a.params);
+  DecodeNotes notes;
+  auto img = decodeImage(bytes.value().data(), bytes.value().size(), options, &notes);
   if (!img) return Status(img.status().code(), path + ": " + img.status().message());
+  printDecodeWarning(path, notes);
   const ImageInfo& i = info.value();
   if (a.has("json")) {
     JsonWriter w;
     w.beginObject().key("file").value(path).key("format").value(i.format);
     w.key("width").value(i.width).key("height").value(i.height);
     w.key("channels").value(i.channels).key("bitsPerChannel").value(i.is16Bit ? 16 : 8);
+    w.key("orientation").value(i.orientation).key("orientationApplied").value(notes.oriented);
+    w.key("displayWidth").value(i.displayWidth).key("displayHeight").value(i.displayHeight);
+    w.key("exifWarning").value(notes.warning);
     w.endObject();
     std::printf("%s\n", w.str().c_str());
   } else {
-    std::printf("%s: %s %dx%d, %d channel%s, %d-bit\n", path.c_str(), i.format.c_str(), i.width,
-                i.height, i.channels, i.channels == 1 ? "" : "s", i.is16Bit ? 16 : 8);
+    std::string exif = "no EXIF orientation";
+    if (!i.exifWarning.empty()) {
+      exif = "malformed EXIF, orientation ignored";
+    } else if (i.orientation != 0) {
+      exif = "EXIF orientation " + std::to_string(i.orientation) + " (" +
+             orientationName(i.orientation) + "), displayed " + std::to_string(i.displayWidth) +
+             "x" + std::to_string(i.displayHeight);
+      if (!options.applyOrientation) exif += "; --orientation ignore: used as stored";
+    }
+    std::printf("%s: %s %dx%d, %d channel%s, %d-bit, %s\n", path.c_str(), i.format.c_str(), i.width,
+                i.height, i.channels, i.channels == 1 ? "" : "s", i.is16Bit ? 16 : 8, exif.c_str());
   }
   return Status::ok();
 }
@@ -57,7 +71,7 @@ Status runParams(const Args& a) {
 
 CommandRegistration infoCmd({"info",
                              "info IMAGE [--json]",
-                             "Print an image's format, size and channels.",
+                             "Print an image's format, size, channels and EXIF orientation.",
                              {{"json", false, "print JSON"}},
                              {"limits"},
                              runInfo});

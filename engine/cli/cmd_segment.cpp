@@ -64,10 +64,11 @@ Status runSegment(const Args& a) {
   if (a.positional.size() != 1) return invalidArgument("segment needs exactly one IMAGE");
   const std::string& path = a.positional[0];
   Stopwatch total, clock;
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(a.params.get("max-pixels"));
-  auto photoR = loadImageFile(path, limits);
+  const DecodeOptions options = decodeOptionsFrom(a.params);
+  DecodeNotes notes;
+  auto photoR = loadImageFile(path, options, &notes);
   if (!photoR) return photoR.status();
+  printDecodeWarning(path, notes);
   const ImageRGBA8& photo = photoR.value();
   const double decodeMs = clock.lap();
 
@@ -79,7 +80,7 @@ Status runSegment(const Args& a) {
     gtPaths = splitList(a.get("eval"));
     if (gtPaths.empty()) return invalidArgument("--eval needs at least one ground-truth PNG");
     for (const auto& g : gtPaths) {
-      auto gi = loadMapFor(g, "ground truth", photo, limits);
+      auto gi = loadMapFor(g, "ground truth", photo, options);
       if (!gi) return gi.status();
       gts.push_back(gi.take());
     }
@@ -95,7 +96,7 @@ Status runSegment(const Args& a) {
   }
   IntImage features;
   if (a.has("features")) {
-    auto fi = loadMapFor(a.get("features"), "feature map", photo, limits);
+    auto fi = loadMapFor(a.get("features"), "feature map", photo, options);
     if (!fi) return fi.status();
     features = fi.take();
   }

@@ -45,19 +45,22 @@ Status runThreshold(const Args& a) {
                                                     a.params.explicitValues().end());
   WT_RETURN_IF_ERROR(s.setParams(flags));
 
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(s.params().get("max-pixels"));
+  const DecodeOptions options = decodeOptionsFrom(s.params());
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
   WT_RETURN_IF_ERROR(inFile(path, s.loadImage(bytes.value().data(), bytes.value().size())));
+  printDecodeWarning(path, s.loadNotes());
+  DecodeNotes notes;
   if (a.has("features")) {
-    auto f = loadIntImageFile(a.get("features"), limits);
+    auto f = loadIntImageFile(a.get("features"), options, &notes);
     if (!f) return f.status();
+    printDecodeWarning(a.get("features"), notes);
     WT_RETURN_IF_ERROR(inFile(a.get("features"), s.setFeatures(f.value())));
   }
   if (a.has("labels")) {
-    auto l = loadIntImageFile(a.get("labels"), limits);
+    auto l = loadIntImageFile(a.get("labels"), options, &notes);
     if (!l) return l.status();
+    printDecodeWarning(a.get("labels"), notes);
     WT_RETURN_IF_ERROR(inFile(a.get("labels"), s.useLabels(l.value())));
   }
   std::vector<FixRequest> fixes;

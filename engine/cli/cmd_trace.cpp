@@ -31,10 +31,11 @@ Status runTrace(const Args& a) {
     if (!r) return Status(r.status().code(), path + ": " + r.status().message());
     bm = r.take();
   } else {
-    DecodeLimits limits;
-    limits.maxPixels = maxPixels;
-    auto img = decodeImage(bytes.value().data(), bytes.value().size(), limits);
+    DecodeNotes notes;
+    auto img = decodeImage(bytes.value().data(), bytes.value().size(), decodeOptionsFrom(a.params),
+                           &notes);
     if (!img) return Status(img.status().code(), path + ": " + img.status().message());
+    printDecodeWarning(path, notes);
     bm = thresholdHalf(img.value().width, img.value().height, img.value().pixels);
   }
   const double loadMs = clock.ms();

@@ -24,29 +24,31 @@ Status AbstractSession::checkImage(const ImageRGBA8& img, const char* what) cons
 }
 
 Status AbstractSession::decodeInto(const uint8_t* bytes, size_t size, const char* what,
-                                   ImageRGBA8& out) const {
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(params_.get("max-pixels"));
-  auto img = decodeImage(bytes, size, limits);
+                                   ImageRGBA8& out, DecodeNotes& notes) const {
+  DecodeNotes n;
+  auto img = decodeImage(bytes, size, decodeOptionsFrom(params_), &n);
   if (!img) return Status(img.status().code(), std::string(what) + ": " + img.status().message());
   out = img.take();
+  notes = std::move(n);
   return Status::ok();
 }
 
 Status AbstractSession::loadImage(const uint8_t* bytes, size_t size) {
-  return decodeInto(bytes, size, "photo", photo_);
+  return decodeInto(bytes, size, "photo", photo_, photoNotes_);
 }
 Status AbstractSession::loadReference(const uint8_t* bytes, size_t size) {
-  return decodeInto(bytes, size, "reference image", reference_);
+  return decodeInto(bytes, size, "reference image", reference_, referenceNotes_);
 }
 Status AbstractSession::setImage(ImageRGBA8 photo) {
   WT_RETURN_IF_ERROR(checkImage(photo, "photo"));
   photo_ = std::move(photo);
+  photoNotes_ = DecodeNotes();
   return Status::ok();
 }
 Status AbstractSession::setReference(ImageRGBA8 reference) {
   WT_RETURN_IF_ERROR(checkImage(reference, "reference image"));
   reference_ = std::move(reference);
+  referenceNotes_ = DecodeNotes();
   return Status::ok();
 }
 

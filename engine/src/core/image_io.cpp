@@ -1,5 +1,6 @@
 // image_io.cpp - decoding (stb_image) and PNG encoding (stb_image_write), with
-// the size check before any pixel allocation. See image.h.
+// the size check before any pixel allocation and the EXIF orientation
+// (exif.h) applied on the way out. See image_io.h.
 #include "wholetone/core/image_io.h"
 
 #include <sys/stat.h>
@@ -7,6 +8,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include "wholetone/core/exif.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_NO_STDIO
@@ -188,33 +191,64 @@ Result<ImageInfo> probeImage(const uint8_t* data, size_t size) {
   info.channels = comp;
   info.is16Bit = stbi_is_16_bit_from_memory(data, int(size)) != 0;
   if (w <= 0 || h <= 0) return badData("image has no pixels");
+  ExifOrientation o = readExifOrientation(data, size);
+  info.orientation = o.value;
+  info.exifWarning = std::move(o.warning);
+  orientedSize(info.orientation, w, h, info.displayWidth, info.displayHeight);
   return info;
+}
+
+DecodeOptions decodeOptionsFrom(const ParamSet& params) {
+  DecodeOptions o;
+  o.maxPixels = int64_t(params.get("max-pixels"));
+  o.applyOrientation = params.getChoice("orientation") != "ignore";
+  return o;
 }
 
 namespace {
 
-Status checkLimits(const ImageInfo& info, const DecodeLimits& limits) {
+Status checkLimits(const ImageInfo& info, const DecodeOptions& options) {
   int64_t px = int64_t(info.width) * int64_t(info.height);
-  if (px > limits.maxPixels)
+  if (px > options.maxPixels)
     return tooLarge("image is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
                     " (" + std::to_string(px) + " pixels), above the limit of " +
-                    std::to_string(limits.maxPixels) + " pixels");
+                    std::to_string(options.maxPixels) + " pixels");
   return Status::ok();
+}
+
+// The orientation a decode applies (0: none) and what it tells the caller.
+int orientationFor(const ImageInfo& info, const DecodeOptions& options, DecodeNotes* notes) {
+  const int o = options.applyOrientation && info.orientation > 1 ? info.orientation : 0;
+  if (notes) {
+    notes->orientation = info.orientation;
+    notes->oriented = o != 0;
+    notes->warning = options.applyOrientation ? info.exifWarning : std::string();
+  }
+  return o;
 }
 
 }  // namespace
 
-Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {
+Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeOptions& options,
+                               DecodeNotes* notes) {
   auto info = probeImage(data, size);
   if (!info) return info.status();
-  WT_RETURN_IF_ERROR(checkLimits(info.value(), limits));
+  WT_RETURN_IF_ERROR(checkLimits(info.value(), options));
   int w = 0, h = 0, comp = 0;
   stbi_uc* px = stbi_load_from_memory(data, int(size), &w, &h, &comp, 4);
   if (!px) return decodeFailure(info.value());
+  const int orientation = orientationFor(info.value(), options, notes);
   ImageRGBA8 img;
-  img.width = w;
-  img.height = h;
-  img.pixels.assign(px, px + size_t(w) * size_t(h) * 4);
+  const size_t bytes = size_t(w) * size_t(h) * 4;
+  if (orientation == 0) {
+    img.width = w;
+    img.height = h;
+    img.pixels.assign(px, px + bytes);
+  } else {  // turned while copying out of stb's buffer
+    orientedSize(orientation, w, h, img.width, img.height);
+    img.pixels.resize(bytes);
+    orientPixels32(px, w, h, orientation, img.pixels.data());
+  }
   stbi_image_free(px);
   return img;
 }
@@ -222,27 +256,31 @@ Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeLim
 namespace {
 // Reads a file and decodes it with `decode`; decoding messages name the file.
 template <typename T, typename Decode>
-Result<T> loadFile(const std::string& path, const DecodeLimits& limits, Decode decode) {
+Result<T> loadFile(const std::string& path, const DecodeOptions& options, DecodeNotes* notes,
+                   Decode decode) {
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
-  auto img = decode(bytes.value().data(), bytes.value().size(), limits);
+  auto img = decode(bytes.value().data(), bytes.value().size(), options, notes);
   if (!img) return Status(img.status().code(), path + ": " + img.status().message());
   return img;
 }
 }  // namespace
 
-Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeLimits& limits) {
-  return loadFile<ImageRGBA8>(path, limits, decodeImage);
+Result<ImageRGBA8> loadImageFile(const std::string& path, const DecodeOptions& options,
+                                 DecodeNotes* notes) {
+  return loadFile<ImageRGBA8>(path, options, notes, decodeImage);
 }
 
-Result<IntImage> loadIntImageFile(const std::string& path, const DecodeLimits& limits) {
-  return loadFile<IntImage>(path, limits, decodeIntImage);
+Result<IntImage> loadIntImageFile(const std::string& path, const DecodeOptions& options,
+                                  DecodeNotes* notes) {
+  return loadFile<IntImage>(path, options, notes, decodeIntImage);
 }
 
-Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLimits& limits) {
+Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeOptions& options,
+                                DecodeNotes* notes) {
   auto info = probeImage(data, size);
   if (!info) return info.status();
-  WT_RETURN_IF_ERROR(checkLimits(info.value(), limits));
+  WT_RETURN_IF_ERROR(checkLimits(info.value(), options));
   IntImage out;
   int w = 0, h = 0, comp = 0;
   const int ch = info.value().channels;
@@ -265,6 +303,8 @@ Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeLi
   }
   out.width = w;
   out.height = h;
+  const int orientation = orientationFor(info.value(), options, notes);
+  if (orientation != 0) return applyOrientation(out, orientation);
   return out;
 }
 
@@ -276,22 +316,6 @@ void appendBytes(std::vector<uint8_t>* out, const void* data, int size) {
 }
 void writeFunc(void* ctx, void* data, int size) {
   appendBytes(static_cast<std::vector<uint8_t>*>(ctx), data, size);
-}
-
-uint32_t crc32(const uint8_t* d, size_t n, uint32_t crc = 0) {
-  static uint32_t table[256];
-  static bool init = false;
-  if (!init) {
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      table[i] = c;
-    }
-    init = true;
-  }
-  crc = ~crc;
-  for (size_t i = 0; i < n; ++i) crc = table[(crc ^ d[i]) & 0xFF] ^ (crc >> 8);
-  return ~crc;
 }
 
 void putBE32(std::vector<uint8_t>& o, uint32_t v) {
@@ -306,7 +330,7 @@ void pngChunk(std::vector<uint8_t>& o, const char* type, const uint8_t* data, si
   size_t start = o.size();
   o.insert(o.end(), type, type + 4);
   if (n) o.insert(o.end(), data, data + n);
-  putBE32(o, crc32(o.data() + start, n + 4));
+  putBE32(o, pngCrc32(o.data() + start, n + 4));
 }
 
 }  // namespace

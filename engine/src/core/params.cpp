@@ -22,6 +22,10 @@ const std::vector<ParamSpec> kParams = {
   {"max-pixels", T::Int, 40e6, 1, 400e6, 1e6, "Maximum pixels",
    "Images with more pixels than this are refused before decoding.", "limits", "",
    ParamApply::Load, "", ""},
+  {"orientation", T::Enum, 0, 0, 1, 1, "EXIF orientation",
+   "apply: turn each photo (and label or feature map) the way its EXIF Orientation tag says, as a viewer shows it; ignore: use the pixels as stored.",
+   "limits", "apply,ignore",
+   ParamApply::Load, "", ""},
   {"max-regions", T::Int, 1e6, 1, 50e6, 1e5, "Maximum regions",
    "Segmentations (after feature splits) with more regions than this are refused; raise a "
    "region size or downscale.", "limits", "",

@@ -14,11 +14,11 @@
 namespace wt {
 
 Status Session::loadImage(const uint8_t* bytes, size_t size) {
-  DecodeLimits limits;
-  limits.maxPixels = int64_t(params_.get("max-pixels"));
-  auto img = decodeImage(bytes, size, limits);
+  DecodeNotes notes;
+  auto img = decodeImage(bytes, size, decodeOptionsFrom(params_), &notes);
   if (!img) return img.status();
   photo_ = img.take();
+  loadNotes_ = std::move(notes);
   dropSegmentation();
   return Status::ok();
 }
@@ -40,6 +40,7 @@ Status Session::setImage(const uint8_t* rgba, size_t size, int width, int height
   img.height = height;
   img.pixels.assign(rgba, rgba + size);
   photo_ = std::move(img);
+  loadNotes_ = DecodeNotes();
   dropSegmentation();
   return Status::ok();
 }

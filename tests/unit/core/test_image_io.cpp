@@ -64,7 +64,7 @@ TEST_CASE("bad image bytes give clear errors and no large allocation", "[image][
   CHECK(h.status().code() == StatusCode::TooLarge);
   CHECK(h.status().message().find("100000x100000") != std::string::npos);
 
-  DecodeLimits small;
+  DecodeOptions small;
   small.maxPixels = 100;
   auto ok = readFixture("small.png");
   CHECK(decodeImage(ok.data(), ok.size(), small).status().code() == StatusCode::TooLarge);

@@ -26,6 +26,7 @@
 
 #include "wholetone/abstract/abstraction.h"
 #include "wholetone/core/image.h"
+#include "wholetone/core/image_io.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 
@@ -34,7 +35,8 @@ namespace wt {
 class AbstractSession {
  public:
   // ---- photo and reference ----------------------------------------------------
-  // Encoded bytes, decoded with the "max-pixels" limit.
+  // Encoded bytes, decoded with decodeOptionsFrom(params()): the
+  // "max-pixels" limit and the EXIF orientation ("orientation").
   Status loadImage(const uint8_t* bytes, size_t size);
   // Decoded RGBA (size checked, the same limit).
   Status setImage(ImageRGBA8 photo);
@@ -44,6 +46,10 @@ class AbstractSession {
   Status loadReference(const uint8_t* bytes, size_t size);
   Status setReference(ImageRGBA8 reference);
   bool hasReference() const { return reference_.width > 0; }
+  // What the last loadImage / loadReference noticed (the EXIF orientation
+  // and its warning); empty after setImage / setReference.
+  const DecodeNotes& photoNotes() const { return photoNotes_; }
+  const DecodeNotes& referenceNotes() const { return referenceNotes_; }
 
   // ---- parameters ------------------------------------------------------------
   // Registry values over the defaults (and earlier values), all or nothing.
@@ -79,13 +85,15 @@ class AbstractSession {
   ImageRGBA8 regionsOverlay() const;
 
  private:
-  Status decodeInto(const uint8_t* bytes, size_t size, const char* what, ImageRGBA8& out) const;
+  Status decodeInto(const uint8_t* bytes, size_t size, const char* what, ImageRGBA8& out,
+                    DecodeNotes& notes) const;
   Status checkImage(const ImageRGBA8& img, const char* what) const;
   Result<PaletteResult> paletteForRun(double& ms) const;
   Status runWith(const GrowthProgress& progress, std::vector<GrownLane>* lanes);
   Status finish(Result<Abstraction> r, AbstractStyle style, double paletteMs);
 
   ImageRGBA8 photo_, reference_;
+  DecodeNotes photoNotes_, referenceNotes_;
   ParamSet params_;
   Abstraction result_;
   bool hasResult_ = false;

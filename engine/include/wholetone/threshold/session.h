@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "wholetone/core/image.h"
+#include "wholetone/core/image_io.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 #include "wholetone/threshold/anneal.h"
@@ -53,13 +54,17 @@ struct SegmentTimings {
 class Session {
  public:
   // ---- photo ----------------------------------------------------------------
-  // Decodes (limit from "max-pixels"). On failure the previous photo stays.
-  // A new photo drops the features, the given labels, the segmentation and
-  // the fixes of the previous one.
+  // Decodes with decodeOptionsFrom(params()): the "max-pixels" limit and
+  // the EXIF orientation ("orientation"). On failure the previous photo
+  // stays. A new photo drops the features, the given labels, the
+  // segmentation and the fixes of the previous one.
   Status loadImage(const uint8_t* bytes, size_t size);
   Status setImage(const uint8_t* rgba, size_t size, int width, int height);
   bool hasImage() const { return photo_.width > 0; }
   const ImageRGBA8& photo() const { return photo_; }
+  // What the last loadImage noticed: the EXIF orientation and its warning
+  // (malformed EXIF, ignored); empty after setImage.
+  const DecodeNotes& loadNotes() const { return loadNotes_; }
 
   // ---- parameters -----------------------------------------------------------
   Status setParam(const std::string& name, double value);
@@ -149,6 +154,7 @@ class Session {
   void dropSegmentation();
 
   ImageRGBA8 photo_;
+  DecodeNotes loadNotes_;
   ParamSet params_;
   IntImage features_, givenLabels_;
   LabelImage labels_;
