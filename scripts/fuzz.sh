@@ -26,6 +26,7 @@ corpus=$out/corpus
 if [ ! -f $corpus/.done ]; then
   mkdir -p $corpus/images $corpus/fuzz_json
   cp tests/data/small.png tests/data/small.jpg $corpus/images/
+  cp tests/data/exif/* $corpus/images/  # every orientation, PNG eXIf, malformed EXIF
   for f in tests/data/bad/*; do
     case "$f" in *.sh) continue ;; esac
     [ -f "$f" ] && [ -s "$f" ] && [ "$(stat -c%s "$f")" -lt 65536 ] && cp "$f" $corpus/images/

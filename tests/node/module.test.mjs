@@ -34,7 +34,18 @@ test('decodeImage returns RGBA pixels', () => {
   assert.ok(img.pixels instanceof Uint8Array);
   assert.equal(img.pixels.length, 64 * 43 * 4);
   const info = M.probeImage(readFileSync(path.join(fixtures, 'small.jpg')));
-  assert.deepEqual(info, { format: 'jpeg', width: 64, height: 43, channels: 3, bitsPerChannel: 8 });
+  assert.deepEqual(info, {
+    format: 'jpeg',
+    width: 64,
+    height: 43,
+    channels: 3,
+    bitsPerChannel: 8,
+    orientation: 0,
+    displayWidth: 64,
+    displayHeight: 43,
+    exifWarning: null,
+  });
+  assert.deepEqual([img.orientation, img.oriented, img.warning], [0, false, null]);
 });
 
 test('bad bytes throw a JS Error with the engine message', () => {
