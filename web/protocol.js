@@ -13,7 +13,9 @@
 // (engine-client.mjs cancel()), and restores what it needs in the new one.
 //
 // Requests (page -> worker)
-//   load       {bytes: ArrayBuffer}                 decode a photo (engine limit applies)
+//   load       {bytes: ArrayBuffer}                 decode a photo (the max-pixels limit
+//                                                   applies, and the EXIF orientation unless
+//                                                   the orientation parameter is 'ignore')
 //   setImage   {pixels: ArrayBuffer, width, height} an RGBA photo decoded by the page
 //   setParams  {values: {name: value}}              registry parameters, all-or-nothing;
 //                                                   each takes effect as its registry
@@ -71,17 +73,26 @@
 //                                                   page keeps its own state and says so
 // Replies and events (worker -> page)
 //   ready      {version, params}                    once, when the module is up (id 0)
-//   loaded     {width, height, pixels}              the photo (RGBA)
+//   loaded     {width, height, pixels, orientation, oriented, warning}  the photo
+//                                                   (RGBA, as displayed); orientation: the
+//                                                   file's EXIF Orientation (1..8, 0 none;
+//                                                   0 after setImage); oriented: the pixels
+//                                                   were turned by it; warning: one line
+//                                                   (malformed EXIF, ignored: the photo is
+//                                                   used as stored) or null
 //   segmented  {regions, edges, ms}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy)
 //   fixed      {region, value, fixes}               fixes: [{x, y, value}]
-//   features   {width, height, values}              a decoded feature map (Int32 buffer)
+//   features   {width, height, values, warning}     a decoded feature map (Int32 buffer;
+//                                                   oriented as a photo; warning as loaded)
 //   snapshot   {assignment: ArrayBuffer | null, regions}
 //   restored   {regions, exact}                     exact: the assignment was shown as is
 //   exported   {format, mime, bytes | text}          PNG bytes, or SVG text
-//   abstracted {width, height, pixels, png, svg, report}  RGBA + PNG bytes, SVG text
-//                                                   (rdp/fourier, else null), JSON report
+//   abstracted {width, height, pixels, png, svg, report, warning}  RGBA + PNG bytes,
+//                                                   SVG text (rdp/fourier, else null), JSON
+//                                                   report; warning: the reference image's
+//                                                   decoding warning, or null
 //   abstractProgress {request, done, total}         id 0, during an `abstract` request
 //                                                   (request = its id): regions grown so
 //                                                   far of all, at most every 100 ms

@@ -306,7 +306,26 @@ test('createWholetone (the embedding API) over the client: optimise, abort, erro
   let crashed = null;
   const wt = createWholetone({ createWorker: () => new CoreWorker(), onCrash: (e) => (crashed = e) });
   assert.ok((await wt.ready).params.length > 10);
-  assert.deepEqual(await wt.load(photo()), { width: 64, height: 43 });
+  assert.deepEqual(await wt.load(photo()), {
+    width: 64,
+    height: 43,
+    orientation: 0,
+    oriented: false,
+    warning: null,
+  });
+  // A portrait phone photo is turned as its EXIF tag says; malformed EXIF is a warning.
+  const exif = (name) => new Uint8Array(readFileSync(path.join(fixtures, 'exif', name))).buffer;
+  assert.deepEqual(await wt.load(exif('orientation-6.jpg')), {
+    width: 43,
+    height: 64,
+    orientation: 6,
+    oriented: true,
+    warning: null,
+  });
+  const bad = await wt.load(exif('bad-value-0.jpg'));
+  assert.deepEqual([bad.width, bad.height, bad.orientation, bad.oriented], [64, 43, 0, false]);
+  assert.match(bad.warning, /^EXIF orientation ignored.*value 0/);
+  await wt.load(photo());
   await assert.rejects(wt.setParams({ 'w-col': -3 }), /w-col/);
   const seg = await wt.segment({ method: 'slic', 'slic-region-size': 6 });
   assert.ok(seg.regions > 20);

@@ -44,6 +44,30 @@ test('load, segment, then progress and frames until done', async () => {
   assert.ok(px.every((v, i) => (i % 4 === 3 ? v === 255 : v === 0 || v === 255)));
 });
 
+test('loaded carries the EXIF orientation and the warning; features are oriented too', () => {
+  const h = harness();
+  h.req('load', { bytes: bytes('exif/orientation-6.png') });
+  let l = h.last('loaded');
+  assert.deepEqual([l.width, l.height, l.orientation, l.oriented, l.warning], [43, 64, 6, true, null]);
+  assert.equal(l.pixels.byteLength, 43 * 64 * 4);
+  // A label map with the same EXIF tag lines up with the photo.
+  h.req('loadFeatures', { bytes: bytes('exif/orientation-6.png') });
+  const f = h.last('features');
+  assert.deepEqual([f.width, f.height, f.warning], [43, 64, null]);
+  h.req('load', { bytes: bytes('exif/bad-crc.png') });
+  l = h.last('loaded');
+  assert.deepEqual([l.width, l.height, l.orientation, l.oriented], [64, 43, 0, false]);
+  assert.match(l.warning, /^EXIF orientation ignored.*CRC/);
+  h.req('setParams', { values: { orientation: 'ignore' } });
+  h.req('load', { bytes: bytes('exif/orientation-6.png') });
+  l = h.last('loaded');
+  assert.deepEqual([l.width, l.height, l.orientation, l.oriented, l.warning], [64, 43, 6, false, null]);
+  h.req('setImage', { pixels: new Uint8Array(4).buffer, width: 1, height: 1 });
+  l = h.last('loaded');
+  assert.deepEqual([l.orientation, l.oriented, l.warning], [0, false, null]);
+  assert.equal(h.out.filter((m) => m.type === 'error').length, 0);
+});
+
 test('pause stops the loop and a fix made mid-run holds', async () => {
   const h = await segmented();
   h.runSlices(2);

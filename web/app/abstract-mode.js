@@ -113,6 +113,7 @@ export function initAbstractMode(app) {
       resultPhoto = runPhoto.key;
       showResult();
       app.clearError();
+      if (r.warning) app.showNotice(`Region abstraction: ${r.warning}`);
       const rep = r.report;
       status(
         `${rep.style}: ${rep.seeds.count} seeds, ${rep.regions.beforeFlattening} regions → ` +

@@ -84,6 +84,16 @@ function showError(what) {
 function clearError() {
   $('error').hidden = true;
 }
+// A notice: something the user should know that is not an error (a photo's
+// malformed EXIF, ignored). It stays until the next photo.
+function showNotice(text) {
+  const el = $('notice');
+  el.textContent = text;
+  el.hidden = false;
+}
+function clearNotice() {
+  $('notice').hidden = true;
+}
 const status = (t) => {
   $('status').textContent = t;
 };
@@ -202,8 +212,9 @@ function buildControls(specs) {
     parent.append(d);
     return d;
   };
-  // Photo: the parameters that apply to the next photo (decoding limits).
-  const limits = details($('photo-controls'), 'Limits');
+  // Photo: the parameters that apply to the next photo (the pixel limit, the
+  // EXIF orientation).
+  const limits = details($('photo-controls'), 'Decoding');
   shown.filter(nextPhoto).forEach((s) => add(limits, s));
   // Segmentation: the segmenter, each segmenter's own parameters (shown while
   // it is chosen), then the rest that re-segments.
@@ -346,6 +357,10 @@ function offerDownscale(bytes, name) {
 }
 async function afterLoad(loaded, name) {
   clearError();
+  // The engine's decoding warning (malformed EXIF: the photo is used as stored).
+  if (loaded.warning) showNotice(`${name}: ${loaded.warning}`);
+  else clearNotice();
+  document.body.dataset.orientation = String(loaded.orientation || 0);
   $('downscale-offer').hidden = true;
   state.width = loaded.width;
   state.height = loaded.height;
@@ -354,7 +369,8 @@ async function afterLoad(loaded, name) {
   drawMarks();
   updateFixCount();
   if (state.view === 'original') drawFrame(Object.assign({ view: 'original' }, loaded));
-  status(`${name}: ${loaded.width}×${loaded.height}. Segmenting…`);
+  const turned = loaded.oriented ? ` (turned as its EXIF orientation ${loaded.orientation} says)` : '';
+  status(`${name}: ${loaded.width}×${loaded.height}${turned}. Segmenting…`);
   segment();
   document.dispatchEvent(new CustomEvent('wholetone:photo', { detail: loaded })); // viewport, abstraction
 }
@@ -736,6 +752,7 @@ const app = {
   state,
   showError,
   clearError,
+  showNotice,
   drawFrame,
   download,
   baseName,
@@ -987,6 +1004,7 @@ $('feature-file').addEventListener('change', async (e) => {
     const r = await call('loadFeatures', { bytes }, [bytes]);
     timeline.record(before);
     painter.setMap(new Int32Array(r.values), r.width, r.height);
+    if (r.warning) showNotice(`${f.name}: ${r.warning}`);
   } catch (err) {
     if (!isCancelled(err)) showError(`${f.name}: ${err.message}; the features are unchanged.`);
     return;

@@ -23,8 +23,10 @@
 // exportSvg() writes.
 //
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
-// regions, progress, segmented}} after each render (segmented: whether this
-// render segmented the photo anew); 'wholetone-error' {detail:
+// regions, progress, segmented, warning}} after each render (segmented:
+// whether this render segmented the photo anew; warning: the photo's
+// decoding warning, e.g. malformed EXIF that was ignored, or null);
+// 'wholetone-error' {detail:
 // {message, error}} when the engine refuses the photo or a parameter - the
 // message is also shown as text inside the element, and the previous picture
 // stays. The element's `state` attribute is one of empty (no src), loading,
@@ -168,6 +170,7 @@ export class WholetoneImage extends HTMLElement {
   // What the engine holds: nothing (a new engine, or none).
   _forget() {
     this._loadedSrc = null; // the photo loaded
+    this._warning = null; // the loaded photo's decoding warning (malformed EXIF), or null
     this._applied = null; // the parameter values it has, {name: value}
     this._regions = null; // the regions of its segmentation (null: not segmented)
   }
@@ -267,7 +270,7 @@ export class WholetoneImage extends HTMLElement {
       }
       if (plan.load) {
         this._loadedSrc = null; // until it loads: a failure is retried at the next render
-        await wt.load(src);
+        this._warning = (await wt.load(src)).warning;
         this._loadedSrc = src;
         this._regions = null;
       }
@@ -300,6 +303,7 @@ export class WholetoneImage extends HTMLElement {
             regions: this._regions,
             progress,
             segmented: plan.segment,
+            warning: this._warning || null,
           },
         }),
       );

@@ -8,6 +8,7 @@
 //   import { createWholetone } from './lib/wholetone.mjs';
 //   const wt = createWholetone();
 //   await wt.load('photo.jpg');                    // URL, Blob, ArrayBuffer, typed array, ImageData
+//                                                  // -> {width, height, orientation, oriented, warning}
 //   await wt.segment({ method: 'slic' });          // optional parameters first
 //   await wt.optimise({ onProgress, signal });     // resolves with the final progress
 //   await wt.render(canvas);                       // draws the result
@@ -121,15 +122,26 @@ export function createWholetone(options = {}) {
 
   const api = {
     ready,
-    // Decodes a photo (or takes decoded RGBA). Resolves {width, height}; a
-    // failure keeps the previous photo.
+    // Decodes a photo (or takes decoded RGBA), turned as its EXIF
+    // Orientation tag says unless the 'orientation' parameter is 'ignore'.
+    // Resolves {width, height, orientation, oriented, warning}: the size as
+    // displayed, the file's EXIF tag (1..8, 0 for none or decoded pixels),
+    // whether the pixels were turned, and a one-line warning (malformed
+    // EXIF, ignored: the photo is used as stored) or null. A failure keeps
+    // the previous photo.
     async load(source) {
       if (client.failure) throw client.failure;
       const s = await readSource(source);
       const r = s.bytes
         ? await call('load', { bytes: s.bytes }, [s.bytes])
         : await call('setImage', { pixels: s.pixels, width: s.width, height: s.height }, [s.pixels]);
-      return { width: r.width, height: r.height };
+      return {
+        width: r.width,
+        height: r.height,
+        orientation: r.orientation || 0,
+        oriented: Boolean(r.oriented),
+        warning: r.warning || null,
+      };
     },
     // Registry parameters {name: value} (numbers, or strings as on the CLI,
     // e.g. {method: 'slic'}); validated together, all or nothing. Each takes

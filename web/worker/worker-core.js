@@ -118,16 +118,22 @@
 
     const handlers = {
       load(msg) {
-        session.loadImage(new Uint8Array(msg.bytes));
+        // Decoded as the registry's max-pixels and orientation say; the
+        // EXIF orientation and any warning (malformed EXIF, ignored) go back.
+        const r = session.loadImage(new Uint8Array(msg.bytes));
         ++photoGen;
         running = false;
-        sendFrameOriginal(msg.id, 'loaded');
+        sendFrameOriginal(msg.id, 'loaded', {
+          orientation: r.orientation,
+          oriented: r.oriented,
+          warning: r.warning,
+        });
       },
       setImage(msg) {
         session.setImage(new Uint8Array(msg.pixels), msg.width, msg.height);
         ++photoGen;
         running = false;
-        sendFrameOriginal(msg.id, 'loaded');
+        sendFrameOriginal(msg.id, 'loaded', { orientation: 0, oriented: false, warning: null });
       },
       setParams(msg) {
         const values = msg.values || {};
@@ -227,6 +233,7 @@
               png: r.png.buffer,
               svg: r.svg,
               report: r.report,
+              warning: r.warning,
             },
             [r.pixels.buffer, r.png.buffer],
           );
@@ -312,9 +319,12 @@
       loadFeatures(msg) {
         if (!(msg.bytes instanceof ArrayBuffer)) throw new Error('loadFeatures needs bytes (an ArrayBuffer)');
         const f = session.loadFeatures(new Uint8Array(msg.bytes));
-        send('features', msg.id, { width: f.width, height: f.height, values: f.values.buffer }, [
-          f.values.buffer,
-        ]);
+        send(
+          'features',
+          msg.id,
+          { width: f.width, height: f.height, values: f.values.buffer, warning: f.warning },
+          [f.values.buffer],
+        );
       },
       clearFeatures(msg) {
         session.clearFeatures();
@@ -379,11 +389,14 @@
         throw new Error(`${what} must be an ArrayBuffer of 32-bit ids`);
       return new Int32Array(buf);
     }
-    function sendFrameOriginal(id, type) {
+    function sendFrameOriginal(id, type, fields) {
       const pixels = session.render('original');
-      send(type, id, { width: session.width(), height: session.height(), pixels: pixels.buffer }, [
-        pixels.buffer,
-      ]);
+      send(
+        type,
+        id,
+        Object.assign({ width: session.width(), height: session.height(), pixels: pixels.buffer }, fields),
+        [pixels.buffer],
+      );
     }
 
     return {
