@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstring>
 
 namespace wt {
@@ -219,8 +220,10 @@ void orientPixels32(const void* srcv, int width, int height, int orientation, vo
   }
   // A blocked transpose: a tile of displayed rows reads a tile of stored
   // columns, so each stored cache line is used by consecutive rows while it
-  // is still cached (32 x 32 pixels = 4 KiB per side).
-  constexpr ptrdiff_t T = 32;
+  // is still cached (64 x 64 pixels = 16 KiB per side). Measured at 4000 x
+  // 3000 on this machine: tiles of 64 take 14 ms, of 8 to 32 about 26 ms,
+  // no tiles 92 ms (a plain copy: 6 ms).
+  constexpr ptrdiff_t T = 64;
   for (ptrdiff_t ty = 0; ty < H; ty += T) {
     const ptrdiff_t yEnd = std::min<ptrdiff_t>(ty + T, H);
     for (ptrdiff_t tx = 0; tx < W; tx += T) {

@@ -42,8 +42,12 @@
 // or chunk, an IFD offset past the end of the block, an entry count the block
 // cannot hold, an IFD chain that loops, an Orientation tag of the wrong type
 // or count, or a value of 0 or 9 and above gives orientation 0 (the pixels are
-// used as stored) and one line in `warning` ("EXIF orientation ignored: ...").
-// No crash, no unbounded loop, no allocation.
+// used as stored) and one line in `warning` ("EXIF orientation ignored, pixels
+// used as stored: ..."). No crash, no unbounded loop, no allocation. This is
+// stricter than Chromium in two cases (tests/e2e/exif.test.mjs checks that
+// it agrees on the well-formed fixtures): Chromium still applies an
+// Orientation found in an IFD0 whose entry count runs past the block, or whose
+// next-IFD chain loops; a block whose structure lies is not trusted here.
 //
 // Orientation of label and feature maps: the decoder applies the tag to every
 // image it reads, photos and integer maps alike (decodeIntImage), so a map
