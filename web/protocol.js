@@ -13,7 +13,9 @@
 // (engine-client.mjs cancel()), and restores what it needs in the new one.
 //
 // Requests (page -> worker)
-//   load       {bytes: ArrayBuffer}                 decode a photo (engine limit applies)
+//   load       {bytes: ArrayBuffer}                 decode a photo (the max-pixels limit
+//                                                   applies, and the EXIF orientation unless
+//                                                   the orientation parameter is 'ignore')
 //   setImage   {pixels: ArrayBuffer, width, height} an RGBA photo decoded by the page
 //   setParams  {values: {name: value}}              registry parameters, all-or-nothing;
 //                                                   each takes effect as its registry
@@ -75,12 +77,19 @@
 //                                                   row's default replaced by its
 //                                                   interactiveDefault where it has one
 //                                                   (the worker's session starts there)
-//   loaded     {width, height, workingWidth, workingHeight, pixels}
-//                                                   width x height: the photo (EXIF
-//                                                   orientation applied); pixels: its
+//   loaded     {width, height, workingWidth, workingHeight, pixels, orientation, oriented,
+//              warning}
+//                                                   width x height: the photo as displayed
+//                                                   (EXIF orientation applied); pixels: its
 //                                                   working copy (RGBA, workingWidth x
 //                                                   workingHeight, at most the
-//                                                   "working-pixels" parameter)
+//                                                   "working-pixels" parameter);
+//                                                   orientation: the file's EXIF
+//                                                   Orientation (1..8, 0 none; 0 after
+//                                                   setImage); oriented: the pixels were
+//                                                   turned by it; warning: one line
+//                                                   (malformed EXIF, ignored: the photo is
+//                                                   used as stored) or null
 //   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
@@ -91,12 +100,15 @@
 // the photo's size or the working size. Exports (export) come at the
 // photo's full size.
 //   fixed      {region, value, fixes}               fixes: [{x, y, value}]
-//   features   {width, height, values}              a decoded feature map (Int32 buffer)
+//   features   {width, height, values, warning}     a decoded feature map (Int32 buffer;
+//                                                   oriented as a photo; warning as loaded)
 //   snapshot   {assignment: ArrayBuffer | null, regions}
 //   restored   {regions, exact}                     exact: the assignment was shown as is
 //   exported   {format, mime, bytes | text}          PNG bytes, or SVG text
-//   abstracted {width, height, pixels, png, svg, report}  RGBA + PNG bytes, SVG text
-//                                                   (rdp/fourier, else null), JSON report
+//   abstracted {width, height, pixels, png, svg, report, warning}  RGBA + PNG bytes,
+//                                                   SVG text (rdp/fourier, else null), JSON
+//                                                   report; warning: the reference image's
+//                                                   decoding warning, or null
 //   abstractProgress {request, done, total}         id 0, during an `abstract` request
 //                                                   (request = its id): regions grown so
 //                                                   far of all, at most every 100 ms

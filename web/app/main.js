@@ -84,6 +84,16 @@ function showError(what) {
 function clearError() {
   $('error').hidden = true;
 }
+// A notice: something the user should know that is not an error (a photo's
+// malformed EXIF, ignored). It stays until the next photo.
+function showNotice(text) {
+  const el = $('notice');
+  el.textContent = text;
+  el.hidden = false;
+}
+function clearNotice() {
+  $('notice').hidden = true;
+}
 const status = (t) => {
   $('status').textContent = t;
 };
@@ -203,9 +213,10 @@ function buildControls(specs) {
     return d;
   };
   // Photo: the working size (the "working" group) in view, then the
-  // parameters that apply to the next photo (decoding limits).
+  // parameters that apply to the next photo (the pixel limit, the EXIF
+  // orientation).
   shown.filter((s) => s.group === 'working').forEach((s) => add($('photo-controls'), s));
-  const limits = details($('photo-controls'), 'Limits');
+  const limits = details($('photo-controls'), 'Decoding');
   shown.filter(nextPhoto).forEach((s) => add(limits, s));
   // Segmentation: the segmenter, each segmenter's own parameters (shown while
   // it is chosen), then the rest that re-segments.
@@ -348,6 +359,10 @@ function offerDownscale(bytes, name) {
 }
 async function afterLoad(loaded, name) {
   clearError();
+  // The engine's decoding warning (malformed EXIF: the photo is used as stored).
+  if (loaded.warning) showNotice(`${name}: ${loaded.warning}`);
+  else clearNotice();
+  document.body.dataset.orientation = String(loaded.orientation || 0);
   $('downscale-offer').hidden = true;
   state.width = loaded.width; // the photo: every coordinate (fixes, features) is in its pixels
   state.height = loaded.height;
@@ -365,7 +380,8 @@ async function afterLoad(loaded, name) {
       height: loaded.workingHeight,
       pixels: loaded.pixels,
     });
-  status(`${name}: ${sizeText()}. Segmenting…`);
+  const turned = loaded.oriented ? ` (turned as its EXIF orientation ${loaded.orientation} says)` : '';
+  status(`${name}: ${sizeText()}${turned}. Segmenting…`);
   segment();
   // For the viewport and the abstraction: the working copy's pixels and size.
   const detail = { width: loaded.workingWidth, height: loaded.workingHeight, pixels: loaded.pixels };
@@ -770,6 +786,7 @@ const app = {
   state,
   showError,
   clearError,
+  showNotice,
   drawFrame,
   download,
   baseName,
@@ -1027,6 +1044,7 @@ $('feature-file').addEventListener('change', async (e) => {
     const r = await call('loadFeatures', { bytes }, [bytes]);
     timeline.record(before);
     painter.setMap(new Int32Array(r.values), r.width, r.height);
+    if (r.warning) showNotice(`${f.name}: ${r.warning}`);
   } catch (err) {
     if (!isCancelled(err)) showError(`${f.name}: ${err.message}; the features are unchanged.`);
     return;

@@ -8,6 +8,7 @@
 //   import { createWholetone } from './lib/wholetone.mjs';
 //   const wt = createWholetone();
 //   await wt.load('photo.jpg');                    // URL, Blob, ArrayBuffer, typed array, ImageData
+//                                                  // -> {width, height, orientation, oriented, warning}
 //   await wt.segment({ method: 'slic' });          // optional parameters first
 //   await wt.optimise({ onProgress, signal });     // resolves with the final progress
 //   await wt.render(canvas);                       // draws the result
@@ -121,12 +122,16 @@ export function createWholetone(options = {}) {
 
   const api = {
     ready,
-    // Decodes a photo (EXIF orientation applied) or takes decoded RGBA.
-    // Resolves {width, height, workingWidth, workingHeight}: the photo's size
-    // (every coordinate, e.g. of fix(), is in its pixels; exports come at
-    // this size) and the size the optimiser works at and frames come in
-    // (the "working-pixels" parameter, about a megapixel by default). A
-    // failure keeps the previous photo.
+    // Decodes a photo (or takes decoded RGBA), turned as its EXIF
+    // Orientation tag says unless the 'orientation' parameter is 'ignore'.
+    // Resolves {width, height, workingWidth, workingHeight, orientation,
+    // oriented, warning}: the size as displayed (every coordinate, e.g. of
+    // fix(), is in its pixels; exports come at this size), the size the
+    // optimiser works at and frames come in (the "working-pixels"
+    // parameter, about a megapixel by default), the file's EXIF tag (1..8,
+    // 0 for none or decoded pixels), whether the pixels were turned, and a
+    // one-line warning (malformed EXIF, ignored: the photo is used as
+    // stored) or null. A failure keeps the previous photo.
     async load(source) {
       if (client.failure) throw client.failure;
       const s = await readSource(source);
@@ -138,6 +143,9 @@ export function createWholetone(options = {}) {
         height: r.height,
         workingWidth: r.workingWidth,
         workingHeight: r.workingHeight,
+        orientation: r.orientation || 0,
+        oriented: Boolean(r.oriented),
+        warning: r.warning || null,
       };
     },
     // Registry parameters {name: value} (numbers, or strings as on the CLI,

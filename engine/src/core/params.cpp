@@ -22,6 +22,10 @@ const std::vector<ParamSpec> kParams = {
   {"max-pixels", T::Int, 40e6, 1, 400e6, 1e6, "Maximum pixels",
    "Images with more pixels than this are refused before decoding.", "limits", "",
    ParamApply::Load, "", ""},
+  {"orientation", T::Enum, 0, 0, 1, 1, "EXIF orientation",
+   "apply: turn each photo (and label or feature map) the way its EXIF Orientation tag says, as a viewer shows it; ignore: use the pixels as stored.",
+   "limits", "apply,ignore",
+   ParamApply::Load, "", ""},
   {"working-pixels", T::Int, 0, 0, 400e6, 1e5, "Working size (pixels)",
    "Optimise a copy of at most this many pixels (area-averaged; 0: the photo itself); "
    "exports stay at the photo's full size.", "working", "",
