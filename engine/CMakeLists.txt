@@ -51,7 +51,6 @@ add_library(wt_engine STATIC
   src/threshold/morphology.cpp
   src/threshold/edge_lines.cpp
   src/threshold/postprocess.cpp
-  src/threshold/export_provisional.cpp
   src/threshold/fixes.cpp
   src/threshold/report.cpp
   src/threshold/session.cpp

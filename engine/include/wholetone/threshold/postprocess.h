@@ -38,9 +38,5 @@ Result<Picture> postProcess(const LabelImage& labels, const RegionGraph& g,
 std::vector<uint8_t> picturePng(const Picture& p);
 // The traced vector: fills as paths and edge lines as strokes.
 Result<std::string> pictureSvg(const Picture& p, const ParamSet& params);
-// PROVISIONAL (replaced by the export branch): at outW x outH.
-Result<std::vector<uint8_t>> picturePngAt(const Picture& p, const ParamSet& params, int outW,
-                                          int outH);
-Result<std::string> pictureSvgAt(const Picture& p, const ParamSet& params, int outW, int outH);
 
 }  // namespace wt
