@@ -13,9 +13,15 @@ namespace {
 
 // Integer tenths of a pixel, halves rounded up for x and towards the top of
 // the image for y: potrace's convention (it rounds half up with y pointing
-// up), so identical outlines give identical path data.
-inline long long tenth(double v) { return (long long)std::floor(v * 10.0 + 0.5); }
-inline long long tenthY(double v) { return (long long)std::ceil(v * 10.0 - 0.5); }
+// up), so identical outlines give identical path data. Exports in
+// millimetres (Units) write hundredths of a millimetre the same way.
+struct Units {
+  double k = 1;              // document units per input unit (1: pixels)
+  double mult = 10;          // written integers per document unit
+  const char* scale = ".1";  // the group transform undoing mult
+  long long x(double v) const { return (long long)std::floor(v * k * mult + 0.5); }
+  long long y(double v) const { return (long long)std::ceil(v * k * mult - 0.5); }
+};
 
 class PathData {
  public:
@@ -83,22 +89,37 @@ class PathData {
   long long cx_ = 0, cy_ = 0, sx_ = 0, sy_ = 0;
 };
 
-void appendOutline(PathData& pd, const Outline& o) {
-  pd.moveTo(tenth(o.start.x), tenthY(o.start.y));
+void appendOutline(PathData& pd, const Outline& o, const Units& u) {
+  pd.moveTo(u.x(o.start.x), u.y(o.start.y));
   for (const Segment& s : o.segments) {
     switch (s.kind) {
       case SegmentKind::Curve:
-        pd.curveTo(tenth(s.c[0].x), tenthY(s.c[0].y), tenth(s.c[1].x), tenthY(s.c[1].y),
-                   tenth(s.c[2].x), tenthY(s.c[2].y));
+        pd.curveTo(u.x(s.c[0].x), u.y(s.c[0].y), u.x(s.c[1].x), u.y(s.c[1].y), u.x(s.c[2].x),
+                   u.y(s.c[2].y));
         break;
       case SegmentKind::Corner:
-        pd.lineTo(tenth(s.c[1].x), tenthY(s.c[1].y));
-        pd.lineTo(tenth(s.c[2].x), tenthY(s.c[2].y));
+        pd.lineTo(u.x(s.c[1].x), u.y(s.c[1].y));
+        pd.lineTo(u.x(s.c[2].x), u.y(s.c[2].y));
         break;
-      case SegmentKind::Line: pd.lineTo(tenth(s.c[2].x), tenthY(s.c[2].y)); break;
+      case SegmentKind::Line: pd.lineTo(u.x(s.c[2].x), u.y(s.c[2].y)); break;
     }
   }
   if (o.closed) pd.close();
+}
+
+// Millimetres rounded to the hundredths the coordinates are written in.
+std::string fmtMm(double v) { return formatNumber(std::floor(v * 100 + 0.5) / 100, 12); }
+
+// Pixels (k = 1, tenths) or millimetres for a document `width` pixels wide
+// and `physicalWidthMm` wide on paper (hundredths of a millimetre).
+Units unitsFor(bool millimetres, double physicalWidthMm, int width) {
+  Units u;
+  if (millimetres && physicalWidthMm > 0 && width > 0) {
+    u.k = physicalWidthMm / width;
+    u.mult = 100;
+    u.scale = ".01";
+  }
+  return u;
 }
 
 std::string base64(const std::vector<uint8_t>& in) {
@@ -168,31 +189,37 @@ Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
   std::string s;
   s.reserve(size_t(tr.segmentCount()) * 24 + 512);
   openSvg(s);
-  if (opt.physicalWidthMm > 0 && tr.width > 0) {
+  const bool mm = opt.millimetreCoordinates && opt.physicalWidthMm > 0 && tr.width > 0;
+  const Units u = unitsFor(mm, opt.physicalWidthMm, tr.width);
+  std::string docW = std::to_string(tr.width), docH = std::to_string(tr.height);
+  if (mm) {
+    docW = fmtMm(opt.physicalWidthMm);
+    docH = fmtMm(opt.physicalWidthMm * tr.height / tr.width);
+    s += " width=\"" + docW + "mm\" height=\"" + docH + "mm\"";
+  } else if (opt.physicalWidthMm > 0 && tr.width > 0) {
     double h = opt.physicalWidthMm * tr.height / tr.width;
     s += " width=\"" + fmt(opt.physicalWidthMm) + "mm\" height=\"" + fmt(h) + "mm\"";
   } else {
-    s += " width=\"" + std::to_string(tr.width) + "\" height=\"" + std::to_string(tr.height) + "\"";
+    s += " width=\"" + docW + "\" height=\"" + docH + "\"";
   }
-  s += " viewBox=\"0 0 " + std::to_string(tr.width) + " " + std::to_string(tr.height) + "\">\n";
+  s += " viewBox=\"0 0 " + docW + " " + docH + "\">\n";
   if (opt.whiteBackground)
-    s += "<rect width=\"" + std::to_string(tr.width) + "\" height=\"" + std::to_string(tr.height) +
-         "\" fill=\"#fff\"/>\n";
-  s += "<g transform=\"scale(.1)\" fill=\"#000\"";
+    s += "<rect width=\"" + docW + "\" height=\"" + docH + "\" fill=\"#fff\"/>\n";
+  s += std::string("<g transform=\"scale(") + u.scale + ")\" fill=\"#000\"";
   if (opt.fillRule == FillRule::EvenOdd) s += " fill-rule=\"evenodd\"";
   s += ">\n";
   if (opt.compound) {
     s += "<path d=\"";
     PathData pd(s);
-    for (const auto& p : tr.paths) appendOutline(pd, p.outline);
+    for (const auto& p : tr.paths) appendOutline(pd, p.outline, u);
     s += "\"/>\n";
   } else {
     for (int i = 0; i < n; ++i) {
       if (tr.paths[size_t(i)].hole) continue;
       s += "<path d=\"";
       PathData pd(s);
-      appendOutline(pd, tr.paths[size_t(i)].outline);
-      for (int h : holes[size_t(i)]) appendOutline(pd, tr.paths[size_t(h)].outline);
+      appendOutline(pd, tr.paths[size_t(i)].outline, u);
+      for (int h : holes[size_t(i)]) appendOutline(pd, tr.paths[size_t(h)].outline, u);
       s += "\"/>\n";
     }
   }
@@ -201,13 +228,13 @@ Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
     bool any = false;
     for (const auto& st : strokes) any = any || (st.white == (colour == 1));
     if (!any) continue;
-    s += "<g transform=\"scale(.1)\" fill=\"none\" stroke=\"";
+    s += std::string("<g transform=\"scale(") + u.scale + ")\" fill=\"none\" stroke=\"";
     s += colour == 1 ? "#fff" : "#000";
-    s += "\" stroke-width=\"" + fmt(opt.lineWidth * 10) +
+    s += "\" stroke-width=\"" + fmt(opt.lineWidth * u.k * u.mult) +
          "\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n<path d=\"";
     PathData pd(s);
     for (const auto& st : strokes)
-      if (st.white == (colour == 1)) appendOutline(pd, st.outline);
+      if (st.white == (colour == 1)) appendOutline(pd, st.outline, u);
     s += "\"/>\n</g>\n";
   }
   s += "</svg>\n";
@@ -215,12 +242,17 @@ Result<std::string> writeSvg(const Tracing& tr, const SvgOptions& opt,
 }
 
 std::string writeFillsSvg(int width, int height, const std::vector<SvgFill>& fills,
-                          const ImageRGBA8& background, int backgroundScale, Rgb8 fallback) {
+                          const ImageRGBA8& background, int backgroundScale, Rgb8 fallback,
+                          double physicalWidthMm) {
   std::string s;
   openSvg(s);
-  const std::string w = std::to_string(width), h = std::to_string(height);
-  s += " xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" + w + "\" height=\"" + h +
-       "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
+  const bool mm = physicalWidthMm > 0 && std::isfinite(physicalWidthMm) && width > 0;
+  const Units u = unitsFor(mm, physicalWidthMm, width);
+  const std::string w = mm ? fmtMm(physicalWidthMm) : std::to_string(width),
+                    h = mm ? fmtMm(physicalWidthMm * height / width) : std::to_string(height);
+  const std::string unit = mm ? "mm" : "";
+  s += " xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"" + w + unit + "\" height=\"" + h +
+       unit + "\" viewBox=\"0 0 " + w + " " + h + "\">\n";
   s += "<rect width=\"" + w + "\" height=\"" + h + "\" fill=\"" + hexColour(fallback) + "\"/>\n";
   if (background.width > 0 && background.height > 0) {
     const ImageRGBA8 small = downscaleBox(background, backgroundScale < 1 ? 1 : backgroundScale);
@@ -229,16 +261,17 @@ std::string writeFillsSvg(int width, int height, const std::vector<SvgFill>& fil
     s += base64(encodePngRGBA(small));
     s += "\"/>\n";
   }
-  s += "<g transform=\"scale(.1)\" fill-rule=\"evenodd\">\n";
+  s += std::string("<g transform=\"scale(") + u.scale + ")\" fill-rule=\"evenodd\">\n";
   for (const SvgFill& f : fills) {
     s += "<path fill=\"" + hexColour(f.colour) + "\" d=\"";
     PathData pd(s);
     for (const auto& c : f.contours) {
       if (c.size() < 2) continue;
-      pd.moveTo(tenth(c[0].x), tenthY(c[0].y));
-      for (size_t i = 1; i < c.size(); ++i) pd.lineTo(tenth(c[i].x), tenthY(c[i].y));
+      pd.moveTo(u.x(c[0].x), u.y(c[0].y));
+      for (size_t i = 1; i < c.size(); ++i) pd.lineTo(u.x(c[i].x), u.y(c[i].y));
       pd.close();
     }
+    for (const Outline& o : f.outlines) appendOutline(pd, o, u);
     s += "\"/>\n";
   }
   s += "</g>\n</svg>\n";
