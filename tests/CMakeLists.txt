@@ -41,6 +41,7 @@ add_executable(wt_tests
   unit/threshold/test_session.cpp
   unit/threshold/test_session_features.cpp
   unit/threshold/test_threshold_quality.cpp
+  unit/threshold/test_export.cpp
   # abstract
   unit/abstract/test_seeds.cpp
   unit/abstract/test_growth.cpp

@@ -252,6 +252,9 @@ const std::vector<ParamSpec> kParams = {
   {"physical-width", T::Float, 0, 0, 10000, 1, "Width (mm)",
    "Physical SVG width in millimetres (0: size in pixels); height keeps the aspect.", "trace", "",
    ParamApply::Export, "", ""},
+  {"antialias", T::Bool, 1, 0, 1, 1, "Anti-aliasing",
+   "PNG exports drawn from the vectors: grey edges from each pixel's exact coverage, or (off) hard black and white.", "trace", "",
+   ParamApply::Export, "", ""},
 };
 // clang-format on
 

@@ -1,6 +1,9 @@
 // postprocess.cpp - section 5 of Xu & Kaplan 2008. See postprocess.h.
 #include "wholetone/threshold/postprocess.h"
 
+#include <cmath>
+
+#include "wholetone/core/image_io.h"
 #include "wholetone/threshold/edge_lines.h"
 #include "wholetone/threshold/morphology.h"
 #include "wholetone/vector/raster.h"
@@ -41,6 +44,58 @@ Result<std::string> pictureSvg(const Picture& p, const ParamSet& params) {
   auto tr = traceBitmap(p.bitmap, traceOptionsFromParams(params));
   if (!tr) return tr.status();
   return writeSvg(tr.value(), svgOptionsFromParams(params), p.lines);
+}
+
+namespace {
+
+// Source pixels to the out size: every point of the outline times (sx, sy).
+void scaleOutline(Outline& o, double sx, double sy) {
+  o.start.x *= sx, o.start.y *= sy;
+  for (Segment& s : o.segments)
+    for (Point2& c : s.c) c.x *= sx, c.y *= sy;
+}
+
+Status checkPicture(const Picture& p) {
+  if (p.bitmap.width <= 0 || p.bitmap.height <= 0 || p.bitmap.bits.size() != p.bitmap.size())
+    return invalidArgument("picture: no bitmap to export");
+  return Status::ok();
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> picturePngAt(const Picture& p, const ParamSet& params, int outW,
+                                          int outH) {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  WT_RETURN_IF_ERROR(checkPicture(p));
+  auto tr = traceBitmap(p.bitmap, traceOptionsFromParams(params));
+  if (!tr) return tr.status();
+  RenderOptions ro;
+  ro.rule = svgOptionsFromParams(params).fillRule;
+  ro.antialias = params.getBool("antialias");
+  ro.lineWidth = p.lineWidth;
+  auto grey = renderTracingGrey(tr.value(), p.lines, outW, outH, ro);
+  if (!grey) return grey.status();
+  return encodePngGray8(outW, outH, grey.value());
+}
+
+Result<std::string> pictureSvgAt(const Picture& p, const ParamSet& params, int outW, int outH) {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  WT_RETURN_IF_ERROR(checkPicture(p));
+  auto traced = traceBitmap(p.bitmap, traceOptionsFromParams(params));
+  if (!traced) return traced.status();
+  Tracing tr = traced.take();
+  const double sx = double(outW) / p.bitmap.width, sy = double(outH) / p.bitmap.height;
+  SvgOptions so = svgOptionsFromParams(params);
+  so.millimetreCoordinates = true;
+  std::vector<StrokedOutline> lines = p.lines;
+  // At the bitmap's own size the factors are exactly 1 and nothing moves.
+  if (sx != 1 || sy != 1) {
+    for (TracedPath& tp : tr.paths) scaleOutline(tp.outline, sx, sy);
+    for (StrokedOutline& l : lines) scaleOutline(l.outline, sx, sy);
+    so.lineWidth *= std::sqrt(sx * sy);
+  }
+  tr.width = outW, tr.height = outH;
+  return writeSvg(tr, so, lines);
 }
 
 }  // namespace wt
