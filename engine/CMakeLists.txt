@@ -65,6 +65,7 @@ add_library(wt_engine STATIC
   src/vector/trace.cpp
   src/vector/svg.cpp
   src/vector/raster.cpp
+  src/vector/planar.cpp
   src/vector/pbm.cpp
 )
 target_include_directories(wt_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

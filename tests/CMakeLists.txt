@@ -56,6 +56,7 @@ add_executable(wt_tests
   unit/vector/test_svg.cpp
   unit/vector/test_raster.cpp
   unit/vector/test_export_raster.cpp
+  unit/vector/test_planar.cpp
 )
 target_include_directories(wt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 # Catch2 v2 is one large header: precompiled once instead of parsed by each
