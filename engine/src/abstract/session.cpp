@@ -6,6 +6,8 @@
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/overlay.h"
+#include "wholetone/vector/planar.h"
+#include "wholetone/vector/raster.h"
 
 namespace wt {
 
@@ -132,6 +134,44 @@ Result<std::string> AbstractSession::svg() const {
   const int scale = std::max(1, std::min(8, int(params_.get("background-sigma"))));
   return shapesToSvg(result_.image.width, result_.image.height, result_.shapes, result_.background,
                      Rgb8{255, 255, 255}, scale);
+}
+
+namespace {
+
+bool shapesStyle(AbstractStyle s) { return s == AbstractStyle::Rdp || s == AbstractStyle::Fourier; }
+
+}  // namespace
+
+Result<std::vector<uint8_t>> AbstractSession::pngAt(int outW, int outH) const {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  if (!hasResult_) return invalidArgument("nothing to export: no abstraction yet");
+  const bool aa = params_.getBool("antialias");
+  const ImageRGBA8& img = result_.image;
+  Result<ImageRGBA8> out = ImageRGBA8();
+  if (shapesStyle(resultStyle_)) {
+    out = renderShapesAt(img.width, img.height, result_.background, result_.shapes, outW, outH, aa);
+  } else {
+    auto map = vectorizeColourMap(img, traceOptionsFromParams(params_));
+    if (!map) return map.status();
+    out = rasterizeColourMap(map.value(), outW, outH, aa);
+  }
+  if (!out) return out.status();
+  return encodePngRGBA(out.value());
+}
+
+Result<std::string> AbstractSession::svgAt(int outW, int outH) const {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  if (!hasResult_) return invalidArgument("nothing to export: no abstraction yet");
+  const ImageRGBA8& img = result_.image;
+  const double mm = params_.get("physical-width");
+  if (shapesStyle(resultStyle_)) {
+    const int scale = std::max(1, std::min(8, int(params_.get("background-sigma"))));
+    return shapesToSvgAt(img.width, img.height, result_.shapes, result_.background,
+                         Rgb8{255, 255, 255}, scale, outW, outH, mm);
+  }
+  auto map = vectorizeColourMap(img, traceOptionsFromParams(params_));
+  if (!map) return map.status();
+  return colourMapSvg(map.value(), outW, outH, img, mm);
 }
 
 ImageRGBA8 AbstractSession::regionsOverlay() const {

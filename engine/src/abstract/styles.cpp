@@ -13,6 +13,8 @@
 #include "wholetone/core/detmath.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/rng.h"
+#include "wholetone/imgproc/resize.h"
+#include "wholetone/vector/raster.h"
 #include "wholetone/vector/svg.h"
 
 namespace wt {
@@ -395,6 +397,64 @@ std::string shapesToSvg(int width, int height, std::vector<RegionShape> shapes,
     for (auto& c : shapes[i].contours) fills[i].contours.push_back(std::move(c.points));
   }
   return writeFillsSvg(width, height, fills, background, backgroundScale, fallback);
+}
+
+// ============================================================================
+// 4 Drawing at an output size (exports)
+// ============================================================================
+
+Result<ImageRGBA8> renderShapesAt(int width, int height, const ImageRGBA8& background,
+                                  std::vector<RegionShape> shapes, int outW, int outH,
+                                  bool antialias) {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  if (width <= 0 || height <= 0)
+    return invalidArgument("shapes: the source size " + std::to_string(width) + "x" +
+                           std::to_string(height) + " has no pixels");
+  ImageRGBA8 img;
+  if (background.width > 0 && background.height > 0) {
+    img = resizeBilinear(background, outW, outH);
+  } else {
+    img.width = outW, img.height = outH;
+    img.pixels.assign(size_t(outW) * size_t(outH) * 4, 255);
+  }
+  sortLargestFirst(shapes);
+  const double sx = double(outW) / width, sy = double(outH) / height;
+  std::vector<ColourLayer> layers(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    layers[i].colour = shapes[i].colour;
+    for (const auto& c : shapes[i].contours) {
+      std::vector<Point2> pts;
+      pts.reserve(c.points.size());
+      for (const PointF& p : c.points) pts.push_back({p.x * sx, p.y * sy});
+      layers[i].polygons.push_back(std::move(pts));
+    }
+  }
+  paintLayers(img, layers, antialias);
+  return img;
+}
+
+Result<std::string> shapesToSvgAt(int width, int height, std::vector<RegionShape> shapes,
+                                  const ImageRGBA8& background, Rgb8 fallback, int backgroundScale,
+                                  int outW, int outH, double physicalWidthMm) {
+  WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
+  if (width <= 0 || height <= 0)
+    return invalidArgument("shapes: the source size " + std::to_string(width) + "x" +
+                           std::to_string(height) + " has no pixels");
+  if (!(physicalWidthMm >= 0) || !std::isfinite(physicalWidthMm))
+    return invalidArgument("physical-width must be a finite number >= 0");
+  const double sx = double(outW) / width, sy = double(outH) / height;
+  // At the source size the factors are exactly 1 and nothing moves.
+  if (sx != 1 || sy != 1)
+    for (auto& s : shapes)
+      for (auto& c : s.contours)
+        for (PointF& p : c.points) p.x *= sx, p.y *= sy;
+  sortLargestFirst(shapes);
+  std::vector<SvgFill> fills(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    fills[i].colour = shapes[i].colour;
+    for (auto& c : shapes[i].contours) fills[i].contours.push_back(std::move(c.points));
+  }
+  return writeFillsSvg(outW, outH, fills, background, backgroundScale, fallback, physicalWidthMm);
 }
 
 // ============================================================================

@@ -128,4 +128,56 @@ ImageRGBA8 downscaleBox(const ImageRGBA8& img, int f) {
   return out;
 }
 
+namespace {
+
+// Source index and 8-bit weight of the next one for each output coordinate:
+// centre (2x + 1) * n / (2 * out) - 1/2, in integers.
+void bilinearTaps(int n, int out, std::vector<int>& idx, std::vector<int>& wgt) {
+  idx.resize(size_t(out));
+  wgt.resize(size_t(out));
+  const int64_t den = 2 * int64_t(out);
+  for (int x = 0; x < out; ++x) {
+    const int64_t num = (2 * int64_t(x) + 1) * n - out;  // (centre) * den
+    int64_t i = num >= 0 ? num / den : -((-num + den - 1) / den);
+    int64_t frac = num - i * den;  // in [0, den)
+    int w = int((frac * 256 + den / 2) / den);
+    if (w == 256) ++i, w = 0;
+    if (i < 0) i = 0, w = 0;
+    if (i >= n - 1) i = n - 1, w = 0;
+    idx[size_t(x)] = int(i);
+    wgt[size_t(x)] = w;
+  }
+}
+
+}  // namespace
+
+ImageRGBA8 resizeBilinear(const ImageRGBA8& src, int width, int height) {
+  ImageRGBA8 out;
+  if (width < 1 || height < 1 || src.width < 1 || src.height < 1 ||
+      src.pixels.size() != src.size() * 4)
+    return out;
+  out.width = width, out.height = height;
+  out.pixels.assign(size_t(width) * size_t(height) * 4, 255);
+  std::vector<int> xi, xw, yi, yw;
+  bilinearTaps(src.width, width, xi, xw);
+  bilinearTaps(src.height, height, yi, yw);
+  const size_t stride = size_t(src.width) * 4;
+  for (int y = 0; y < height; ++y) {
+    const int wy = yw[size_t(y)];
+    const uint8_t* r0 = &src.pixels[size_t(yi[size_t(y)]) * stride];
+    const uint8_t* r1 = wy ? r0 + stride : r0;
+    uint8_t* dst = &out.pixels[size_t(y) * size_t(width) * 4];
+    for (int x = 0; x < width; ++x) {
+      const int wx = xw[size_t(x)];
+      const size_t a = size_t(xi[size_t(x)]) * 4, b = wx ? a + 4 : a;
+      for (int c = 0; c < 3; ++c) {
+        const int top = (256 - wx) * r0[a + size_t(c)] + wx * r0[b + size_t(c)];
+        const int bot = (256 - wx) * r1[a + size_t(c)] + wx * r1[b + size_t(c)];
+        dst[4 * x + c] = uint8_t(((256 - wy) * top + wy * bot + 32768) >> 16);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace wt

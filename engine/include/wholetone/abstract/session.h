@@ -74,6 +74,20 @@ class AbstractSession {
   // photo (downscaled by "background-sigma", 1..8); InvalidArgument when the
   // result is of another style, or there is none.
   Result<std::string> svg() const;
+  // Exports at outW x outH (issue 15: the photo's full size when the photo
+  // here is a working copy of it), always drawn from vectors, never from the
+  // result's pixels, and never silently at the result's size: rdp and
+  // fourier from their shapes, modal, bw and palette from the planar map of
+  // their colour boundaries (styles.h "Exports at an output size",
+  // vector/planar.h). Read now: "antialias" (and "alphamax", "opttolerance"
+  // for the boundaries of modal, bw and palette). InvalidArgument when
+  // there is no result; sizes as vector/raster.h checkOutputSize.
+  // The PNG (RGBA) of exactly outW x outH.
+  Result<std::vector<uint8_t>> pngAt(int outW, int outH) const;
+  // Every style as SVG, in pixels of the out size or, with "physical-width"
+  // > 0, in millimetres. At the result's own size without a physical width,
+  // rdp and fourier give svg()'s bytes.
+  Result<std::string> svgAt(int outW, int outH) const;
   // The photo with the flattened regions' boundaries in white and the seeds
   // as red 3x3 dots.
   ImageRGBA8 regionsOverlay() const;

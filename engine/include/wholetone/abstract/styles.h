@@ -102,6 +102,34 @@ ImageRGBA8 renderShapes(const ImageRGBA8& background, std::vector<RegionShape> s
 std::string shapesToSvg(int width, int height, std::vector<RegionShape> shapes,
                         const ImageRGBA8& background, Rgb8 fallback, int backgroundScale = 1);
 
+// ---- Exports at an output size (issue 15) ---------------------------------------
+// A result computed on a working copy is exported at the photo's size from
+// vectors, never from its pixels. Source pixel (x, y) maps to (x * outW / W,
+// y * outH / H), W x H the size the shapes were traced at.
+//  - rdp, fourier: the shapes' own polygons are mapped; renderShapesAt fills
+//    them largest first (as renderShapes) over the smoothed background
+//    resampled bilinearly to the out size (it is a blur, so that loses
+//    nothing visible), each shape composited over what is below with its
+//    even-odd coverage (exact area coverage with antialias, else pixel
+//    centres; vector/raster.h paintLayers, which composes each row front to
+//    back and skips what smaller shapes already cover: the shapes overlap
+//    heavily: painting 151 shapes one by one at 4000 x 3000 took 13 s,
+//    this takes 0.4 s). shapesToSvgAt writes them in out-size pixels (or millimetres).
+//  - modal, bw, palette: their picture is a partition into flat colours, so
+//    the boundaries between colours are traced once from the working-size
+//    picture as shared chains and smoothed with the tracer's stages, each
+//    chain used by the colours on both of its sides (vector/planar.h): the
+//    regions tile the out size with no gaps and no drawing order, and the
+//    colours stay the regions' colours (mixed only by coverage along edges).
+// Both read "antialias", and the planar map "alphamax" and "opttolerance"
+// (abstract/session.h pngAt / svgAt).
+Result<ImageRGBA8> renderShapesAt(int width, int height, const ImageRGBA8& background,
+                                  std::vector<RegionShape> shapes, int outW, int outH,
+                                  bool antialias);
+Result<std::string> shapesToSvgAt(int width, int height, std::vector<RegionShape> shapes,
+                                  const ImageRGBA8& background, Rgb8 fallback, int backgroundScale,
+                                  int outW, int outH, double physicalWidthMm = 0);
+
 // Black and white: each flattened region is black when the L* of its modal
 // colour is below `level` (default 50, the L* midpoint), else white.
 ImageRGBA8 renderBlackWhite(const ImageRGBA8& photo, const FlatRegions& flat, double level = 50.0);

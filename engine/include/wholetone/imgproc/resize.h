@@ -1,5 +1,6 @@
 // resize.h - image resampling.
 //
+// resizeBilinear: bilinear interpolation (upscaling smooth images).
 // resizeArea: exact area-averaging (box) resampling in sRGB space, good for
 // downscaling photos (every source pixel contributes by its overlap with the
 // destination pixel); for upscaling it degenerates to nearest-area blending.
@@ -19,6 +20,12 @@ Result<ImageRGBA8> resizeArea(const ImageRGBA8& src, int width, int height);
 // edges may be smaller), alpha 255; ceil(W/f) x ceil(H/f). Integer
 // arithmetic, O(W*H). Used for embedded previews (the SVG background).
 ImageRGBA8 downscaleBox(const ImageRGBA8& src, int factor);
+// Bilinear resampling to width x height (pixel centres aligned: output
+// centre (x + 0.5) * W / width - 0.5 in the source, clamped at the edges),
+// for smooth images such as the abstraction's blurred background; RGB with
+// 8-bit fixed-point weights (integer arithmetic), alpha 255. O(width *
+// height). Sizes < 1 or an empty source give an empty image.
+ImageRGBA8 resizeBilinear(const ImageRGBA8& src, int width, int height);
 // The largest size with the same aspect ratio and at most maxPixels pixels.
 void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH);
 
