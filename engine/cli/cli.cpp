@@ -11,6 +11,7 @@
 #include <ctime>
 
 #include "wholetone/core/image_io.h"
+#include "wholetone/vector/raster.h"
 
 namespace wt::cli {
 
@@ -127,6 +128,30 @@ Result<double> numberOption(const Args& a, const std::string& name, double def, 
     return invalidArgument("--" + name + " needs a number in " + range + ", not '" + text + "'");
   }
   return v;
+}
+
+Result<std::pair<int, int>> exportSizeOption(const Args& a, int width, int height) {
+  if (!a.has("export-size")) return std::pair<int, int>(0, 0);
+  const std::string text = a.get("export-size");
+  auto number = [](const std::string& t, double& v) {
+    char* end = nullptr;
+    v = std::strtod(t.c_str(), &end);
+    return !t.empty() && end == t.c_str() + t.size();
+  };
+  const size_t x = text.find('x');
+  double w = 0, h = 0;
+  bool ok = x == std::string::npos ? number(text, w)
+                                   : number(text.substr(0, x), w) && number(text.substr(x + 1), h);
+  if (!ok) return invalidArgument("--export-size needs WxH or W (pixels), not '" + text + "'");
+  if (x == std::string::npos) {
+    if (!checkOutputSize(w, 1))
+      return invalidArgument(
+          "--export-size: the width must be a whole number of pixels >= 1, not '" + text + "'");
+    h = width > 0 ? std::max(1.0, std::floor(w * height / width + 0.5)) : 0;
+  }
+  Status s = checkOutputSize(w, h);
+  if (!s) return Status(s.code(), "--export-size: " + s.message());
+  return std::pair<int, int>(int(w), int(h));
 }
 
 Status writeText(const std::string& path, const std::string& text) {

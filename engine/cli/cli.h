@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wholetone/core/image_io.h"
@@ -67,6 +68,13 @@ std::string commandHelp(const Command& cmd);
 // number in [min, max], not 'TEXT'". Returns def when the option is absent.
 Result<double> numberOption(const Args& a, const std::string& name, double def, double min,
                             double max);
+
+// --export-size (the exports at an output size, issue 15): "WxH" pixels,
+// or "W" with the height from the picture's aspect (round(W * height /
+// width), at least 1). Sizes as vector/raster.h checkOutputSize; text that
+// is neither gives InvalidArgument "--export-size needs WxH or W ...".
+// Returns {0, 0} when the option is absent.
+Result<std::pair<int, int>> exportSizeOption(const Args& a, int width, int height);
 
 // Writes text to a file, or to stdout when path is "-".
 Status writeText(const std::string& path, const std::string& text);

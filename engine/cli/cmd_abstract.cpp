@@ -1,5 +1,6 @@
 // cmd_abstract.cpp - `wholetone abstract IMAGE -o out.png [--style S]
-// [--palette-from REF --k N] [--svg out.svg] [--regions-overlay o.png] [--json]`:
+// [--palette-from REF --k N] [--svg out.svg] [--export-size WxH]
+// [--regions-overlay o.png] [--json]`:
 // the GI 2020 overlapping-region-growth abstraction, a short driver over
 // AbstractSession (abstract/session.h), the object the page's worker drives
 // too; the report is abstract/report.h's.
@@ -24,8 +25,17 @@ Status runAbstract(const Args& args) {
   if (args.has("k")) WT_RETURN_IF_ERROR(s.setParamText("palette-k", args.get("k")));
   const AbstractStyle style = s.style();
   const bool vectorStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
-  if (args.has("svg") && !vectorStyle)
-    return invalidArgument("--svg needs --style rdp or --style fourier (the shapes are polygons)");
+  const bool exporting = args.has("export-size");
+  if (args.has("svg") && !vectorStyle && !exporting)
+    return invalidArgument(
+        "--svg needs --style rdp or --style fourier (the shapes are polygons), or --export-size");
+  // Of the "trace" group only the exports' options apply here.
+  for (const char* name : {"turdsize", "turn-policy", "fill-rule", "compound-path"})
+    if (args.params.explicitValues().count(name))
+      return invalidArgument(std::string("--") + name + " does not apply to abstract");
+  for (const char* name : {"antialias", "alphamax", "opttolerance", "physical-width"})
+    if (args.params.explicitValues().count(name) && !exporting)
+      return invalidArgument(std::string("--") + name + " applies to --export-size only");
   if (style == AbstractStyle::Palette && !args.has("palette-from"))
     return invalidArgument("--style palette needs --palette-from REF.png");
   if (args.has("palette-from") && style != AbstractStyle::Palette)
@@ -44,12 +54,22 @@ Status runAbstract(const Args& args) {
     WT_RETURN_IF_ERROR(s.setReference(ref.take()));
   }
 
+  auto exportSize = exportSizeOption(args, s.photo().width, s.photo().height);
+  if (!exportSize) return exportSize.status();
+  const int exportW = exportSize.value().first, exportH = exportSize.value().second;
+
   WT_RETURN_IF_ERROR(s.run());
 
   clock.restart();
-  WT_RETURN_IF_ERROR(writeFileBytes(args.get("o"), s.png()));
+  if (exporting) {
+    auto png = s.pngAt(exportW, exportH);
+    if (!png) return png.status();
+    WT_RETURN_IF_ERROR(writeFileBytes(args.get("o"), png.value()));
+  } else {
+    WT_RETURN_IF_ERROR(writeFileBytes(args.get("o"), s.png()));
+  }
   if (args.has("svg")) {
-    auto svg = s.svg();
+    auto svg = exporting ? s.svgAt(exportW, exportH) : s.svg();
     if (!svg) return svg.status();
     WT_RETURN_IF_ERROR(writeText(args.get("svg"), svg.value()));
   }
@@ -74,15 +94,18 @@ Status runAbstract(const Args& args) {
 CommandRegistration abstractCmd(
     {"abstract",
      "abstract IMAGE -o OUT.png [--style modal|rdp|fourier|bw|palette] [--palette-from REF "
-     "--k N] [--svg OUT.svg] [--regions-overlay O.png] [--json]",
+     "--k N] [--svg OUT.svg] [--export-size WxH] [--regions-overlay O.png] [--json]",
      "Abstract a photo with overlapping region growth (GI 2020).",
      {{"o", true, "output PNG"},
       {"palette-from", true, "reference image whose k-means palette recolours the regions"},
       {"k", true, "palette size (same as --palette-k)"},
-      {"svg", true, "also write the rdp/fourier shapes as SVG"},
+      {"svg", true, "also write the rdp/fourier shapes as SVG (every style with --export-size)"},
+      {"export-size", true,
+       "WxH or W: write -o and --svg at this size, drawn from vectors (--antialias, --alphamax, "
+       "--opttolerance, --physical-width)"},
       {"regions-overlay", true, "write the photo with region boundaries (white) and seeds (red)"},
       {"json", false, "print seeds, region counts, pixels visited and timings as JSON"}},
-     {"limits", "regiongrowth", "threads"},
+     {"limits", "regiongrowth", "threads", "trace"},
      runAbstract});
 
 }  // namespace

@@ -1,8 +1,8 @@
 // cmd_threshold.cpp - `wholetone threshold IMAGE [segmenter options]
 // [--features F.png] [--labels L.png] [--w-col .. --w-area .. --target-area ..
 // --w-alike .. --w-opp .. --w-group .. --p .. --subgraph k --seed s]
-// -o out.png [--svg out.svg] [--report report.json] [--dump-graph graph.json]
-// [--fix fixes.json] [--trace t.csv] [--json]`
+// -o out.png [--svg out.svg] [--export-size WxH] [--report report.json]
+// [--dump-graph graph.json] [--fix fixes.json] [--trace t.csv] [--json]`
 //
 // Artistic thresholding (Xu & Kaplan 2008) as a short driver over Session
 // (threshold/session.h), the pipeline the web page runs too: load the photo,
@@ -69,6 +69,10 @@ Status runThreshold(const Args& a) {
     if (!list) return list.status();
     fixes = list.take();
   }
+  // --export-size (checked before the run; "W" keeps the photo's aspect).
+  auto exportSize = exportSizeOption(a, s.photo().width, s.photo().height);
+  if (!exportSize) return exportSize.status();
+  const int exportW = exportSize.value().first, exportH = exportSize.value().second;
   const double decodeMs = clock.lap();
 
   // Sections 2, 4 and 6: segment, build the graph, pin the fixes, anneal.
@@ -95,15 +99,26 @@ Status runThreshold(const Args& a) {
   auto picture = s.picture();
   if (!picture) return picture.status();
   const double postMs = clock.lap();
+  // --export-size: both outputs drawn from the vectors at that size.
+  const Picture& pic = picture.value();
   if (a.has("svg")) {
-    auto svg = pictureSvg(picture.value(), s.params());
+    auto svg =
+        exportW ? pictureSvgAt(pic, s.params(), exportW, exportH) : pictureSvg(pic, s.params());
     if (!svg) return svg.status();
     WT_RETURN_IF_ERROR(writeText(a.get("svg"), svg.value()));
   }
   const double vectorMs = clock.lap();
 
   // Output: every pixel of region i drawn in b_i (after post-processing).
-  if (a.has("o")) WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), picturePng(picture.value())));
+  if (a.has("o")) {
+    if (exportW) {
+      auto png = picturePngAt(pic, s.params(), exportW, exportH);
+      if (!png) return png.status();
+      WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), png.value()));
+    } else {
+      WT_RETURN_IF_ERROR(writeFileBytes(a.get("o"), picturePng(pic)));
+    }
+  }
   if (a.has("trace")) WT_RETURN_IF_ERROR(writeText(a.get("trace"), trace));
   if (a.has("dump-graph")) WT_RETURN_IF_ERROR(writeText(a.get("dump-graph"), regionGraphJson(s)));
   const double writeMs = clock.lap();
@@ -134,11 +149,15 @@ Status runThreshold(const Args& a) {
 CommandRegistration thresholdCmd(
     {"threshold",
      "threshold IMAGE [segmenter options] [--features F.png] [--w-col W ... --seed S] "
-     "-o out.png [--svg out.svg] [--open N --close N --edge-lines T ...] [--report report.json] "
+     "-o out.png [--svg out.svg] [--export-size WxH] [--open N --close N --edge-lines T ...] "
+     "[--report report.json] "
      "[--dump-graph graph.json] [--fix fixes.json] [--json]",
      "Artistic thresholding (Xu & Kaplan 2008): black and white per region by annealing.",
      {{"o", true, "write the black-and-white result (PNG)"},
       {"svg", true, "write the traced vector result (SVG, Selinger 2003 tracer)"},
+      {"export-size", true,
+       "WxH or W: write -o and --svg at this size, drawn from the vectors (--antialias, "
+       "--physical-width)"},
       {"features", true, "high-level feature label map (PNG, same size as IMAGE)"},
       {"labels", true, "use this label PNG (e.g. from `segment -o`) instead of segmenting"},
       {"preset", true, "start from a named preset (see `wholetone params`)"},

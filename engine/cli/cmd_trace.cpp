@@ -1,6 +1,7 @@
 // cmd_trace.cpp - `wholetone trace BITMAP -o out.svg`: trace any black and
 // white image (PNG/JPEG/... thresholded at 50% grey, or a PBM) with the
 // Selinger 2003 tracer and write SVG, optionally a PNG and the PBM.
+#include <cmath>
 #include <cstdio>
 
 #include "cli.h"
@@ -64,10 +65,23 @@ Status runTrace(const Args& a) {
     auto scaleR = numberOption(a, "scale", 1, 1e-3, 1e4);
     if (!scaleR) return scaleR.status();
     const double scale = scaleR.value();
-    Result<Bitmap> out = a.has("png-direct") ? scaleBitmap(bm, scale)
-                                             : rasterizeTracing(tr.value(), scale, sopt.fillRule);
-    if (!out) return out.status();
-    WT_RETURN_IF_ERROR(writeFileBytes(a.get("png"), encodeBitmapPng(out.value())));
+    if (a.params.explicitValues().count("antialias") && !a.has("png-direct")) {
+      // The exports' renderer (raster.h renderTracingGrey): grey edges or hard.
+      const double w = std::floor(bm.width * scale + 0.5), h = std::floor(bm.height * scale + 0.5);
+      WT_RETURN_IF_ERROR(checkOutputSize(w, h));
+      RenderOptions ro;
+      ro.rule = sopt.fillRule;
+      ro.antialias = a.params.getBool("antialias");
+      auto grey = renderTracingGrey(tr.value(), {}, int(w), int(h), ro);
+      if (!grey) return grey.status();
+      WT_RETURN_IF_ERROR(
+          writeFileBytes(a.get("png"), encodePngGray8(int(w), int(h), grey.value())));
+    } else {
+      Result<Bitmap> out = a.has("png-direct") ? scaleBitmap(bm, scale)
+                                               : rasterizeTracing(tr.value(), scale, sopt.fillRule);
+      if (!out) return out.status();
+      WT_RETURN_IF_ERROR(writeFileBytes(a.get("png"), encodeBitmapPng(out.value())));
+    }
     pngMs = clock.ms();
   }
   if (a.has("json")) {
@@ -97,7 +111,9 @@ CommandRegistration traceCmd(
      "trace BITMAP -o out.svg [--png out.png --scale S] [trace options]",
      "Trace a black-and-white image (50% grey threshold, or PBM) to SVG (Selinger 2003).",
      {{"o", true, "SVG output file (- for stdout)"},
-      {"png", true, "also write a PNG of the result"},
+      {"png", true,
+       "also write a PNG of the result (hard black and white; with an explicit --antialias, "
+       "the exports' renderer)"},
       {"scale", true, "PNG scale factor (default 1)"},
       {"png-direct", false, "PNG from the bitmap itself instead of from the vector"},
       {"pbm", true, "also write the thresholded bitmap as PBM"},
