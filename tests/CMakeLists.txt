@@ -43,6 +43,7 @@ add_executable(wt_tests
   unit/threshold/test_session_features.cpp
   unit/threshold/test_working_copy.cpp
   unit/threshold/test_threshold_quality.cpp
+  unit/threshold/test_export.cpp
   # abstract
   unit/abstract/test_seeds.cpp
   unit/abstract/test_growth.cpp
@@ -52,10 +53,13 @@ add_executable(wt_tests
   unit/abstract/test_styles.cpp
   unit/abstract/test_abstraction.cpp
   unit/abstract/test_abstraction_photos.cpp
+  unit/abstract/test_export_styles.cpp
   # vector
   unit/vector/test_trace.cpp
   unit/vector/test_svg.cpp
   unit/vector/test_raster.cpp
+  unit/vector/test_export_raster.cpp
+  unit/vector/test_planar.cpp
 )
 target_include_directories(wt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 # Catch2 v2 is one large header: precompiled once instead of parsed by each

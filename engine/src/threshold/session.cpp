@@ -505,14 +505,22 @@ Result<std::string> Session::exportSvg() const {
   return exportSvg(pic.value());
 }
 
-Result<std::vector<uint8_t>> Session::exportPng(const Picture& pic) const {
-  if (!isWorkingCopy()) return picturePng(pic);
-  return picturePngAt(pic, params_, photo_.width, photo_.height);
+Result<std::vector<uint8_t>> Session::exportPng(const Picture& pic, int outW, int outH) const {
+  if (outW <= 0 || outH <= 0) {
+    if (!isWorkingCopy()) return picturePng(pic);
+    outW = photo_.width;
+    outH = photo_.height;
+  }
+  return picturePngAt(pic, params_, outW, outH);
 }
 
-Result<std::string> Session::exportSvg(const Picture& pic) const {
-  if (!isWorkingCopy()) return pictureSvg(pic, params_);
-  return pictureSvgAt(pic, params_, photo_.width, photo_.height);
+Result<std::string> Session::exportSvg(const Picture& pic, int outW, int outH) const {
+  if (outW <= 0 || outH <= 0) {
+    if (!isWorkingCopy()) return pictureSvg(pic, params_);
+    outW = photo_.width;
+    outH = photo_.height;
+  }
+  return pictureSvgAt(pic, params_, outW, outH);
 }
 
 void Session::renderSegments(ImageRGBA8& out) const {

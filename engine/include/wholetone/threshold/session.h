@@ -166,9 +166,10 @@ class Session {
   // coordinates are the photo's pixels (or millimetres, "physical-width").
   Result<std::vector<uint8_t>> exportPng() const;
   Result<std::string> exportSvg() const;
-  // The same for a picture() already made (the CLI times the stages).
-  Result<std::vector<uint8_t>> exportPng(const Picture& pic) const;
-  Result<std::string> exportSvg(const Picture& pic) const;
+  // The same for a picture() already made (the CLI times the stages), at
+  // outW x outH when given (the CLI's --export-size; 0: the photo's size).
+  Result<std::vector<uint8_t>> exportPng(const Picture& pic, int outW = 0, int outH = 0) const;
+  Result<std::string> exportSvg(const Picture& pic, int outW = 0, int outH = 0) const;
   // The views below are at the working size.
   // The photo with region boundaries drawn in red (the "segments" view).
   void renderSegments(ImageRGBA8& out) const;
