@@ -514,6 +514,7 @@ class SessionJs {
     return guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(bytes);
       throwIfError(s_.loadImage(b.data(), b.size()));
+      lastAbstraction_ = wt::AbstractSession();
       val o = val::object();
       o.set("width", s_.photo().width);
       o.set("height", s_.photo().height);
@@ -525,6 +526,7 @@ class SessionJs {
     guarded([&] {
       std::vector<uint8_t> b = bytesFromJs(rgba);
       throwIfError(s_.setImage(b.data(), b.size(), intArg(w, "width"), intArg(h, "height")));
+      lastAbstraction_ = wt::AbstractSession();
       return 0;
     });
   }
@@ -676,6 +678,22 @@ class SessionJs {
     });
   }
   std::string reportJson() const { return s_.reportJson(); }
+  // The last abstraction of this photo at the photo's full size
+  // (AbstractSession::exportPng / exportSvg): "png" gives bytes, "svg" text.
+  val exportAbstraction(const std::string& format) {
+    return guarded([&] {
+      if (!lastAbstraction_.hasResult()) throwJsError("nothing to export: no abstraction yet");
+      if (format == "png") {
+        auto png = lastAbstraction_.exportPng();
+        throwIfError(png.status());
+        return copyOut(png.value());
+      }
+      if (format != "svg") throwJsError("export format must be png or svg, not '" + format + "'");
+      auto svg = lastAbstraction_.exportSvg();
+      throwIfError(svg.status());
+      return val(svg.value());
+    });
+  }
   // The region-growth abstraction of the current photo (see abstractFree);
   // the session itself is not changed. abstractFromLanes: the same from
   // lanes grown elsewhere (Module.abstractLane on this photo with the same
@@ -775,13 +793,16 @@ class SessionJs {
       if (!s_.hasImage()) throwJsError("no photo loaded");
       wt::AbstractSession a;
       setUpAbstraction(a, val::undefined(), style, values, reference);
-      throwIfError(a.setImage(s_.working()));
-      return runAbstraction(a, onProgress, lanes);
+      throwIfError(a.setWorkingCopy(s_.working(), s_.photo().width, s_.photo().height));
+      val r = runAbstraction(a, onProgress, lanes);
+      lastAbstraction_ = std::move(a);  // for exportAbstraction
+      return r;
     });
   }
 
   wt::Session s_;
-  wt::ImageRGBA8 frame_;  // reused render buffer
+  wt::AbstractSession lastAbstraction_;  // the last abstraction of this photo (no result: none)
+  wt::ImageRGBA8 frame_;                 // reused render buffer
 };
 
 }  // namespace
@@ -821,6 +842,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("exportPng", &SessionJs::exportPng)
       .function("exportSvg", &SessionJs::exportSvg)
       .function("reportJson", &SessionJs::reportJson)
+      .function("exportAbstraction", &SessionJs::exportAbstraction)
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
       .function("abstractFromLanes", &SessionJs::abstractFromLanes)

@@ -41,7 +41,11 @@
 //                                                   'black' | 'white' | 'free' | 'cycle'
 //   clearFixes {}
 //   view       {view}                               'result' | 'segments' | 'mean' | 'original'
-//   export     {format}                             'png' | 'svg'
+//   export     {format}                             'png' | 'svg', at the photo's full size
+//   exportAbstraction {format}                      the last abstraction of this photo at
+//                                                   the photo's full size: 'png' | 'svg'
+//                                                   (every style has an SVG when the photo
+//                                                   has a working copy; else rdp/fourier)
 //   selfTest   {kind: 'trap'}                       diagnostics: a deliberate wasm trap
 //   abstract   {style, values, reference?}          region-growth abstraction (GI 2020) of
 //                                                   the current photo: style modal|rdp|

@@ -25,17 +25,21 @@ Status runAbstract(const Args& args) {
   if (args.has("k")) WT_RETURN_IF_ERROR(s.setParamText("palette-k", args.get("k")));
   const AbstractStyle style = s.style();
   const bool vectorStyle = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
-  const bool exporting = args.has("export-size");
+  // --export-size, or a working copy (--working-pixels): the outputs are
+  // drawn from vectors at the export size or the photo's size.
+  const bool exporting = args.has("export-size") || s.params().get("working-pixels") > 0;
   if (args.has("svg") && !vectorStyle && !exporting)
     return invalidArgument(
-        "--svg needs --style rdp or --style fourier (the shapes are polygons), or --export-size");
+        "--svg needs --style rdp or --style fourier (the shapes are polygons), --export-size or "
+        "--working-pixels");
   // Of the "trace" group only the exports' options apply here.
   for (const char* name : {"turdsize", "turn-policy", "fill-rule", "compound-path"})
     if (args.params.explicitValues().count(name))
       return invalidArgument(std::string("--") + name + " does not apply to abstract");
   for (const char* name : {"antialias", "alphamax", "opttolerance", "physical-width"})
     if (args.params.explicitValues().count(name) && !exporting)
-      return invalidArgument(std::string("--") + name + " applies to --export-size only");
+      return invalidArgument(std::string("--") + name +
+                             " applies to --export-size or --working-pixels only");
   if (style == AbstractStyle::Palette && !args.has("palette-from"))
     return invalidArgument("--style palette needs --palette-from REF.png");
   if (args.has("palette-from") && style != AbstractStyle::Palette)
@@ -56,9 +60,13 @@ Status runAbstract(const Args& args) {
     WT_RETURN_IF_ERROR(s.setReference(ref.take()));
   }
 
-  auto exportSize = exportSizeOption(args, s.photo().width, s.photo().height);
+  auto exportSize = exportSizeOption(args, s.photoWidth(), s.photoHeight());
   if (!exportSize) return exportSize.status();
-  const int exportW = exportSize.value().first, exportH = exportSize.value().second;
+  int exportW = exportSize.value().first, exportH = exportSize.value().second;
+  if (!exportW) {  // no --export-size: the photo's own size
+    exportW = s.photoWidth();
+    exportH = s.photoHeight();
+  }
 
   WT_RETURN_IF_ERROR(s.run());
 
@@ -107,7 +115,7 @@ CommandRegistration abstractCmd(
        "--opttolerance, --physical-width)"},
       {"regions-overlay", true, "write the photo with region boundaries (white) and seeds (red)"},
       {"json", false, "print seeds, region counts, pixels visited and timings as JSON"}},
-     {"limits", "regiongrowth", "threads", "trace"},
+     {"limits", "working", "regiongrowth", "threads", "trace"},
      runAbstract});
 
 }  // namespace

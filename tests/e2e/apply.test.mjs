@@ -15,7 +15,7 @@ const NOTES = {
   live: 'applies live',
   restart: 'restarts the run',
   picture: 'redraws the result',
-  export: 'SVG export',
+  export: 'downloads',
   segment: 're-segments',
   load: 'next photo',
 };

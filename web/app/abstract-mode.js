@@ -216,7 +216,7 @@ export function initAbstractMode(app) {
   function updateExport() {
     const has = hasResult();
     $('abstract-export-png').disabled = !has;
-    $('abstract-export-svg').disabled = !has || !result.svg;
+    $('abstract-export-svg').disabled = !has || (!result.svg && !workingCopy());
   }
   function showPalette(palette) {
     const el = $('abstract-swatches');
@@ -236,12 +236,25 @@ export function initAbstractMode(app) {
       : 'No reference image yet.';
   }
   const fileBase = () => `${app.baseName()}-abstract-${result?.report.style || style()}`;
-  $('abstract-export-png').addEventListener('click', () => {
-    if (result) app.download(new Blob([result.png], { type: 'image/png' }), `${fileBase()}.png`);
-  });
-  $('abstract-export-svg').addEventListener('click', () => {
-    if (result?.svg) app.download(new Blob([result.svg], { type: 'image/svg+xml' }), `${fileBase()}.svg`);
-  });
+  // Downloads come at the photo's full size, drawn by the engine from the
+  // last abstraction's vectors (the result shown is at the working size).
+  async function exportAbstraction(format) {
+    if (!result) return;
+    try {
+      if (workingCopy())
+        app.status(`Drawing the ${format.toUpperCase()} at ${result.report.width}×${result.report.height}…`);
+      const r = await app.call('exportAbstraction', { format });
+      app.download(new Blob([r.bytes || r.text], { type: r.mime }), `${fileBase()}.${format}`);
+    } catch (err) {
+      app.showError(err);
+    }
+  }
+  const workingCopy = () =>
+    result &&
+    (result.report.workingWidth !== result.report.width ||
+      result.report.workingHeight !== result.report.height);
+  $('abstract-export-png').addEventListener('click', () => exportAbstraction('png'));
+  $('abstract-export-svg').addEventListener('click', () => exportAbstraction('svg'));
   $('abstract-cancel').addEventListener('click', cancel);
   $('abstract-run').addEventListener('click', () => run(null));
   $('abstract-reference').addEventListener('change', async (e) => {

@@ -141,7 +141,7 @@ function call(type, fields, transfer) {
 // whose decoding was cancelled was never adopted) and, when a segmentation
 // was cancelled, the segmentation settings it last finished with. The page's
 // own thread never waits on the engine, so it stays usable.
-const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export']);
+const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export', 'exportAbstraction']);
 let longCalls = new Set(),
   cancelTimer = null; // promises of long calls in flight
 function watchLongCall(promise) {
@@ -787,6 +787,7 @@ const app = {
   showError,
   clearError,
   showNotice,
+  status,
   drawFrame,
   download,
   baseName,

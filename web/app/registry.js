@@ -34,7 +34,7 @@ export const APPLY_NOTES = {
     text: 'redraws the result',
     title: 'Changes only the finished picture; the optimisation is kept.',
   },
-  export: { text: 'SVG export', title: 'Changes only the traced SVG that Download SVG writes.' },
+  export: { text: 'downloads', title: 'Changes only the downloads (the traced SVG and the full-size PNG).' },
   segment: { text: 're-segments', title: 'Segments the photo again, then optimises anew.' },
   load: { text: 'next photo', title: 'Takes effect when the next photo is opened.' },
 };

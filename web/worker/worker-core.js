@@ -311,6 +311,19 @@
           throw new Error(`unknown export format '${msg.format}' (png or svg)`);
         }
       },
+      // The last abstraction at the photo's full size (its result came at the
+      // working size); a new photo or a new worker has none.
+      exportAbstraction(msg) {
+        if (msg.format === 'png') {
+          const bytes = session.exportAbstraction('png');
+          send('exported', msg.id, { format: 'png', mime: 'image/png', bytes: bytes.buffer }, [bytes.buffer]);
+        } else if (msg.format === 'svg') {
+          const text = session.exportAbstraction('svg');
+          send('exported', msg.id, { format: 'svg', mime: 'image/svg+xml', text });
+        } else {
+          throw new Error(`unknown export format '${msg.format}' (png or svg)`);
+        }
+      },
       // ---- high-level features and undo (protocol.js) ----
       setFeatures(msg) {
         session.setFeatures(int32From(msg.values, 'values'), msg.width, msg.height);

@@ -45,7 +45,8 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   JsonWriter w;
   w.beginObject();
   if (!opt.file.empty()) w.key("file").value(opt.file);
-  w.key("width").value(s.photo().width).key("height").value(s.photo().height);
+  w.key("width").value(s.photoWidth()).key("height").value(s.photoHeight());
+  w.key("workingWidth").value(s.photo().width).key("workingHeight").value(s.photo().height);
   w.key("style").value(abstractStyleName(style));
   w.key("seeds").beginObject();
   w.key("count").value(int(a.seeds.seeds.size()));

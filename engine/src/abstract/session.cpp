@@ -6,6 +6,7 @@
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/overlay.h"
+#include "wholetone/imgproc/resize.h"
 #include "wholetone/vector/planar.h"
 #include "wholetone/vector/raster.h"
 
@@ -36,14 +37,51 @@ Status AbstractSession::decodeInto(const uint8_t* bytes, size_t size, const char
 }
 
 Status AbstractSession::loadImage(const uint8_t* bytes, size_t size) {
-  return decodeInto(bytes, size, "photo", photo_, photoNotes_);
+  ImageRGBA8 photo;
+  DecodeNotes notes;
+  WT_RETURN_IF_ERROR(decodeInto(bytes, size, "photo", photo, notes));
+  WT_RETURN_IF_ERROR(adoptPhoto(std::move(photo)));
+  photoNotes_ = std::move(notes);
+  return Status::ok();
+}
+
+// The photo, or its working copy under "working-pixels" (fitToPixels and
+// resizeArea, as threshold/session.cpp makes it).
+Status AbstractSession::adoptPhoto(ImageRGBA8 photo) {
+  const int64_t budget = int64_t(params_.get("working-pixels"));
+  int w = photo.width, h = photo.height;
+  if (budget > 0) fitToPixels(photo.width, photo.height, budget, w, h);
+  photoWidth_ = photo.width;
+  photoHeight_ = photo.height;
+  if (w == photo.width && h == photo.height) {
+    photo_ = std::move(photo);
+    return Status::ok();
+  }
+  auto work = resizeArea(photo, w, h);
+  if (!work) return work.status();
+  photo_ = work.take();
+  return Status::ok();
+}
+
+Status AbstractSession::setWorkingCopy(ImageRGBA8 working, int photoWidth, int photoHeight) {
+  WT_RETURN_IF_ERROR(checkImage(working, "photo"));
+  if (photoWidth < working.width || photoHeight < working.height)
+    return invalidArgument("photo: a working copy of " + std::to_string(working.width) + "x" +
+                           std::to_string(working.height) + " cannot stand for a " +
+                           std::to_string(photoWidth) + "x" + std::to_string(photoHeight) +
+                           " photo");
+  photo_ = std::move(working);
+  photoWidth_ = photoWidth;
+  photoHeight_ = photoHeight;
+  photoNotes_ = DecodeNotes();
+  return Status::ok();
 }
 Status AbstractSession::loadReference(const uint8_t* bytes, size_t size) {
   return decodeInto(bytes, size, "reference image", reference_, referenceNotes_);
 }
 Status AbstractSession::setImage(ImageRGBA8 photo) {
   WT_RETURN_IF_ERROR(checkImage(photo, "photo"));
-  photo_ = std::move(photo);
+  WT_RETURN_IF_ERROR(adoptPhoto(std::move(photo)));
   photoNotes_ = DecodeNotes();
   return Status::ok();
 }
@@ -184,6 +222,17 @@ ImageRGBA8 AbstractSession::regionsOverlay() const {
   for (const auto& s : result_.seeds.seeds) seeds.emplace_back(s.x, s.y);
   drawDots(img, seeds, 1, Rgb8{255, 0, 0});
   return img;
+}
+
+Result<std::vector<uint8_t>> AbstractSession::exportPng() const {
+  if (!hasResult_) return invalidArgument("nothing to export: no abstraction yet");
+  if (!isWorkingCopy()) return png();
+  return pngAt(photoWidth_, photoHeight_);
+}
+
+Result<std::string> AbstractSession::exportSvg() const {
+  if (!isWorkingCopy()) return svg();
+  return svgAt(photoWidth_, photoHeight_);
 }
 
 }  // namespace wt

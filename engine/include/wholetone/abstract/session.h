@@ -37,11 +37,24 @@ class AbstractSession {
   // ---- photo and reference ----------------------------------------------------
   // Encoded bytes, decoded with decodeOptionsFrom(params()): the
   // "max-pixels" limit and the EXIF orientation ("orientation").
+  // With "working-pixels" > 0 (set it first) a photo above that many pixels
+  // is replaced by a working copy, area-averaged as threshold/session.h
+  // does, and the exports (exportPng, exportSvg) come at the photo's size.
   Status loadImage(const uint8_t* bytes, size_t size);
-  // Decoded RGBA (size checked, the same limit).
+  // Decoded RGBA (size checked, the same limit and working copy).
   Status setImage(ImageRGBA8 photo);
+  // A working copy made elsewhere (the wasm binding hands over its
+  // thresholding session's) of a photo of photoWidth x photoHeight.
+  Status setWorkingCopy(ImageRGBA8 working, int photoWidth, int photoHeight);
   bool hasImage() const { return photo_.width > 0; }
+  // The image the runs work on: the photo, or its working copy.
   const ImageRGBA8& photo() const { return photo_; }
+  // The photo's own size (the exports' size).
+  int photoWidth() const { return photoWidth_; }
+  int photoHeight() const { return photoHeight_; }
+  bool isWorkingCopy() const {
+    return photoWidth_ != photo_.width || photoHeight_ != photo_.height;
+  }
   // The palette style's reference image, encoded or decoded as above.
   Status loadReference(const uint8_t* bytes, size_t size);
   Status setReference(ImageRGBA8 reference);
@@ -94,6 +107,11 @@ class AbstractSession {
   // > 0, in millimetres. At the result's own size without a physical width,
   // rdp and fourier give svg()'s bytes.
   Result<std::string> svgAt(int outW, int outH) const;
+  // The downloads: at the photo's size - png() / svg() themselves when the
+  // runs work on the photo, pngAt / svgAt of the photo's size when they
+  // work on a working copy (every style then has an SVG).
+  Result<std::vector<uint8_t>> exportPng() const;
+  Result<std::string> exportSvg() const;
   // The photo with the flattened regions' boundaries in white and the seeds
   // as red 3x3 dots.
   ImageRGBA8 regionsOverlay() const;
@@ -106,7 +124,10 @@ class AbstractSession {
   Status runWith(const GrowthProgress& progress, std::vector<GrownLane>* lanes);
   Status finish(Result<Abstraction> r, AbstractStyle style, double paletteMs);
 
+  Status adoptPhoto(ImageRGBA8 photo);
+
   ImageRGBA8 photo_, reference_;
+  int photoWidth_ = 0, photoHeight_ = 0;
   DecodeNotes photoNotes_, referenceNotes_;
   ParamSet params_;
   Abstraction result_;
