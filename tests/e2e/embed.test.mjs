@@ -259,7 +259,7 @@ window.__results = out;
   assert.equal(r.failure, undefined);
   assert.match(r.version, /\d+\.\d+/);
   assert.ok(r.presets >= 6);
-  assert.deepEqual(r.loaded, { width: 451, height: 300 });
+  assert.deepEqual(r.loaded, { width: 451, height: 300, orientation: 0, oriented: false, warning: null });
   assert.match(r.badParam, /w-col/);
   assert.match(r.badPhoto, /not a recognised image/);
   assert.ok(r.segmented.regions > 300, JSON.stringify(r.segmented));
@@ -272,7 +272,13 @@ window.__results = out;
   assert.ok(r.png[1] > 500);
   assert.deepEqual(r.svg, ['image/svg+xml', true]);
   assert.deepEqual(r.alive, [true, false]);
-  assert.deepEqual(r.fromImageData, { width: 451, height: 300 });
+  assert.deepEqual(r.fromImageData, {
+    width: 451,
+    height: 300,
+    orientation: 0,
+    oriented: false,
+    warning: null,
+  });
   assert.match(r.afterTerminate, /terminated/);
   await assertBw(page, '#api');
   await waitDone(page, '#el');
