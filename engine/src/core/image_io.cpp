@@ -231,6 +231,7 @@ int orientationFor(const ImageInfo& info, const DecodeOptions& options, DecodeNo
 
 Result<ImageRGBA8> decodeImage(const uint8_t* data, size_t size, const DecodeOptions& options,
                                DecodeNotes* notes) {
+  if (notes) *notes = DecodeNotes();  // nothing stale if the decode fails
   auto info = probeImage(data, size);
   if (!info) return info.status();
   WT_RETURN_IF_ERROR(checkLimits(info.value(), options));
@@ -278,6 +279,7 @@ Result<IntImage> loadIntImageFile(const std::string& path, const DecodeOptions& 
 
 Result<IntImage> decodeIntImage(const uint8_t* data, size_t size, const DecodeOptions& options,
                                 DecodeNotes* notes) {
+  if (notes) *notes = DecodeNotes();  // nothing stale if the decode fails
   auto info = probeImage(data, size);
   if (!info) return info.status();
   WT_RETURN_IF_ERROR(checkLimits(info.value(), options));
