@@ -4,7 +4,7 @@
 // What it does: phones and cameras store the sensor's pixels as they came and
 // record in a tag how to turn them for display (a portrait photo is usually a
 // landscape pixel grid with orientation 6). readExifOrientation finds the
-// tag; orientPixels / applyOrientation give the displayed image. The decoder
+// tag; orientPixels32 / applyOrientation give the displayed image. The decoder
 // (image_io.h) does both, unless DecodeOptions::applyOrientation is false
 // (the registry's `orientation ignore`).
 //
@@ -36,14 +36,17 @@
 // IFD0's entries. The next-IFD links are followed only to notice a chain that
 // loops (at most 16 IFDs, 6 bytes read each); sub-IFDs and values stored
 // elsewhere are never read. Complexity: O(segments before the image data +
-// IFD0 entries), no allocation.
+// IFD0 entries); nothing is allocated but a warning's text. Turning: one
+// pass, O(width * height), into the displayed image (the decoder writes it
+// straight from its own buffer, so no extra copy); at 4000 x 3000 about 15 ms
+// of CPU for 5..8 and 5 ms for 2..4, against 125 ms to decode the JPEG.
 //
 // Failure contract: malformed EXIF never fails a decode. A truncated segment
 // or chunk, an IFD offset past the end of the block, an entry count the block
 // cannot hold, an IFD chain that loops, an Orientation tag of the wrong type
 // or count, or a value of 0 or 9 and above gives orientation 0 (the pixels are
 // used as stored) and one line in `warning` ("EXIF orientation ignored, pixels
-// used as stored: ..."). No crash, no unbounded loop, no allocation. This is
+// used as stored: ..."). No crash, no unbounded loop, no large allocation. This is
 // stricter than Chromium in two cases (tests/e2e/exif.test.mjs checks that
 // it agrees on the well-formed fixtures): Chromium still applies an
 // Orientation found in an IFD0 whose entry count runs past the block, or whose

@@ -11,8 +11,9 @@
 // read by probeImage, and every decode (photos and integer maps alike) turns
 // the pixels the way the Orientation tag says, so an image is used as a
 // viewer shows it; DecodeOptions::applyOrientation = false (the registry's
-// `orientation ignore`) keeps them as stored. The turn is written straight
-// from the decoder's buffer into the result (no extra copy of the image).
+// `orientation ignore`) keeps them as stored. A photo's turn is written
+// straight from the decoder's buffer into the result (no extra copy; integer
+// maps are turned after their conversion, one more copy).
 // The pixel limit counts the same pixels either way.
 //
 // Failure contract: every function returns a Status/Result with a one-line
