@@ -259,7 +259,15 @@ window.__results = out;
   assert.equal(r.failure, undefined);
   assert.match(r.version, /\d+\.\d+/);
   assert.ok(r.presets >= 6);
-  assert.deepEqual(r.loaded, { width: 451, height: 300, orientation: 0, oriented: false, warning: null });
+  assert.deepEqual(r.loaded, {
+    width: 451,
+    height: 300,
+    workingWidth: 451,
+    workingHeight: 300,
+    orientation: 0,
+    oriented: false,
+    warning: null,
+  });
   assert.match(r.badParam, /w-col/);
   assert.match(r.badPhoto, /not a recognised image/);
   assert.ok(r.segmented.regions > 300, JSON.stringify(r.segmented));
@@ -275,6 +283,8 @@ window.__results = out;
   assert.deepEqual(r.fromImageData, {
     width: 451,
     height: 300,
+    workingWidth: 451,
+    workingHeight: 300,
     orientation: 0,
     oriented: false,
     warning: null,

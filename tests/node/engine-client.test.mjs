@@ -309,6 +309,8 @@ test('createWholetone (the embedding API) over the client: optimise, abort, erro
   assert.deepEqual(await wt.load(photo()), {
     width: 64,
     height: 43,
+    workingWidth: 64,
+    workingHeight: 43,
     orientation: 0,
     oriented: false,
     warning: null,
