@@ -567,7 +567,9 @@ if (wants('big') || wants('cancel')) {
       'ms',
       1500,
     );
+    row('  ... the first 12 MP photo opened in the tab (cold)', bigResults.first12[0], 'ms');
     row(`40 MP JPEG (7300x5470) -> first B/W frame at ${working40}`, median(bigResults.first40), 'ms', 3000);
+    row('  ... the first 40 MP photo opened in the tab (cold)', bigResults.first40[0], 'ms');
     row(`slider -> updated frame at ${working12} (12 MP photo)`, median(bigResults.slider12), 'ms', 100);
     row('longest main-thread task while the slider runs (12 MP)', max(bigResults.sliderLongest12), 'ms', 50);
     row(
