@@ -64,7 +64,8 @@ export async function bigJpeg(page, { width, height, orientation = 1, sample = '
   const png = readFileSync(path.join(root, 'web/samples', sample)).toString('base64');
   const b64 = await page.evaluate(
     async ({ png, width, height }) => {
-      const blob = await (await fetch(`data:image/png;base64,${png}`)).blob();
+      // Not fetch(data:...): the studio's CSP (connect-src 'self') refuses it.
+      const blob = new Blob([Uint8Array.from(atob(png), (c) => c.charCodeAt(0))], { type: 'image/png' });
       const bmp = await createImageBitmap(blob);
       const c = new OffscreenCanvas(width, height);
       const ctx = c.getContext('2d');
