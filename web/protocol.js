@@ -139,6 +139,7 @@
       'export',
       'selfTest',
       'abstract',
+      'exportAbstraction',
       'setFeatures',
       'loadFeatures',
       'clearFeatures',
