@@ -36,6 +36,7 @@ Status inFile(const std::string& path, const Status& s) {
 Status runThreshold(const Args& a) {
   if (a.positional.size() != 1) return invalidArgument("threshold needs exactly one IMAGE");
   Stopwatch total, clock;
+  CpuStopwatch totalCpu, cpu;
   const std::string& path = a.positional[0];
   Session s;
 
@@ -76,12 +77,13 @@ Status runThreshold(const Args& a) {
   auto exportSize = exportSizeOption(a, s.photo().width, s.photo().height);
   if (!exportSize) return exportSize.status();
   const int exportW = exportSize.value().first, exportH = exportSize.value().second;
-  const double decodeMs = clock.lap();
+  const double decodeMs = clock.lap(), decodeCpuMs = cpu.lap();
 
   // Sections 2, 4 and 6: segment, build the graph, pin the fixes, anneal.
   WT_RETURN_IF_ERROR(s.segment());
   if (haveFixes) WT_RETURN_IF_ERROR(s.setFixes(fixes, a.get("fix")));
   clock.restart();
+  cpu.restart();
   Progress pr;
   std::string trace;
   if (a.has("trace")) {
@@ -96,12 +98,12 @@ Status runThreshold(const Args& a) {
   } else {
     pr = s.step(INT64_MAX);
   }
-  const double annealMs = clock.lap();
+  const double annealMs = clock.lap(), annealCpuMs = cpu.lap();
 
   // Section 5: graph morphology, edge lines, vectorisation.
   auto picture = s.picture();
   if (!picture) return picture.status();
-  const double postMs = clock.lap();
+  const double postMs = clock.lap(), postCpuMs = cpu.lap();
   // --export-size: both outputs drawn from the vectors at that size.
   const Picture& pic = picture.value();
   if (a.has("svg")) {
@@ -109,7 +111,7 @@ Status runThreshold(const Args& a) {
     if (!svg) return svg.status();
     WT_RETURN_IF_ERROR(writeText(a.get("svg"), svg.value()));
   }
-  const double vectorMs = clock.lap();
+  const double vectorMs = clock.lap(), vectorCpuMs = cpu.lap();
 
   // Output: every pixel of region i drawn in b_i (after post-processing),
   // at the photo's size (drawn from the traced paths with --working-pixels
@@ -121,13 +123,16 @@ Status runThreshold(const Args& a) {
   }
   if (a.has("trace")) WT_RETURN_IF_ERROR(writeText(a.get("trace"), trace));
   if (a.has("dump-graph")) WT_RETURN_IF_ERROR(writeText(a.get("dump-graph"), regionGraphJson(s)));
-  const double writeMs = clock.lap();
+  const double writeMs = clock.lap(), writeCpuMs = cpu.lap();
 
   ThresholdReportOptions report;
   const SegmentTimings& st = s.segmentTimings();
   report.timings = {{"decode", decodeMs}, {"segment", st.segment}, {"graph", st.graph},
                     {"anneal", annealMs}, {"post", postMs},        {"vector", vectorMs},
                     {"write", writeMs},   {"total", total.ms()}};
+  report.cpuTimings = {{"decode", decodeCpuMs}, {"segment", st.segmentCpu}, {"graph", st.graphCpu},
+                       {"anneal", annealCpuMs}, {"post", postCpuMs},        {"vector", vectorCpuMs},
+                       {"write", writeCpuMs},   {"total", totalCpu.ms()}};
   if (a.has("report"))
     WT_RETURN_IF_ERROR(writeText(a.get("report"), thresholdReportJson(s, report)));
   if (a.has("json")) {

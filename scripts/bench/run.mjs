@@ -7,6 +7,8 @@
 // asks the stage's peers for their figures on the same input, and prints a
 // table of medians and ratios plus bench-results/bench-<time>.json.
 //   node scripts/bench/run.mjs [stage-name-substring ...]
+//   BENCH_INPUTS=12MP node scripts/bench/run.mjs segment   only inputs whose label has "12MP"
+// An input with nativeOnly: true runs natively only (the 12 MP cases).
 import { readdirSync, mkdirSync, writeFileSync, existsSync, mkdtempSync } from 'node:fs';
 import { spawnSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
@@ -58,6 +60,20 @@ function resized1024(photo) {
   return resizedCache.get(photo);
 }
 
+// A 12 MP (4000x3000) copy of the CC0 sample web/samples/coffee.png (issue
+// 15's full-resolution goals), made once with `wholetone resize` and kept in
+// build/bench so repeated runs reuse it.
+function photo12mp() {
+  const out = path.join(root, 'build/bench/coffee-4000x3000.png');
+  if (!existsSync(out)) {
+    mkdirSync(path.dirname(out), { recursive: true });
+    const src = path.join(root, 'web/samples/coffee.png');
+    const r = spawnSync(native, ['resize', src, '4000x3000', '-o', out]);
+    if (r.status !== 0) throw new Error(`resize coffee.png to 4000x3000: ${r.stderr}`);
+  }
+  return out;
+}
+
 const stageDir = path.join(root, 'scripts/bench/stages');
 const stages = [];
 for (const f of readdirSync(stageDir)
@@ -80,14 +96,18 @@ console.log(
 for (const stage of stages) {
   const inputs =
     typeof stage.inputs === 'function'
-      ? stage.inputs({ resized1024, dataDir })
+      ? stage.inputs({ resized1024, photo12mp, dataDir })
       : (stage.photos || []).map((p) => ({ label: p, path: path.join(dataDir, p) }));
-  for (const input of inputs) {
+  // BENCH_INPUTS=a,b: only the inputs whose label contains one of them.
+  const only = (process.env.BENCH_INPUTS || '').split(',').filter(Boolean);
+  for (const input of inputs.filter((x) => !only.length || only.some((o) => x.label.includes(o)))) {
     const out = path.join(tmpDir, `${stage.name}-${path.basename(input.path)}`);
     const times = { native: [], wasm: [] };
     let lastJson = {};
+    // nativeOnly inputs (12 MP) skip the wasm CLI: the peers' comparison is native.
+    const kinds = input.nativeOnly ? ['native'] : ['native', 'wasm'];
     for (let i = 0; i < reps; ++i) {
-      for (const kind of i % 2 ? ['wasm', 'native'] : ['native', 'wasm']) {
+      for (const kind of i % 2 ? [...kinds].reverse() : kinds) {
         const r = runCli(kind, stage.args(input.path, out));
         times[kind].push(stage.timeMs(r.json, r));
         if (kind === 'native') lastJson = r.json;
@@ -97,11 +117,11 @@ for (const stage of stages) {
       stage: stage.name,
       input: input.label,
       native: median(times.native),
-      wasm: median(times.wasm),
+      wasm: times.wasm.length ? median(times.wasm) : undefined,
       samples: times,
       extra: stage.extra ? stage.extra(lastJson) : undefined,
     };
-    row.wasmRatio = row.wasm / row.native;
+    row.wasmRatio = row.wasm === undefined ? undefined : row.wasm / row.native;
     row.peers = stage.peers
       ? await stage.peers({
           root,
@@ -111,6 +131,7 @@ for (const stage of stages) {
           input,
           photo: input.path,
           resized1024,
+          photo12mp,
           ours: row,
           runCli,
         })

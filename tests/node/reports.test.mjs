@@ -15,6 +15,7 @@ const small = readFileSync(path.join(fixtures, 'small.png'));
 function withoutClock(report) {
   const r = structuredClone(report);
   delete r.timings;
+  delete r.cpuTimings;
   return r;
 }
 

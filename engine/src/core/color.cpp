@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "wholetone/core/detmath.h"
 
@@ -94,17 +95,8 @@ LabImage toLab(const ImageRGBA8& img) {
   out.width = img.width;
   out.height = img.height;
   out.pixels.resize(img.size());
-  // Photos repeat colours a lot: cache the last conversion.
-  Rgb8 last{0, 0, 0};
-  Lab lastLab = rgb8ToLab(last);
-  for (size_t i = 0; i < img.size(); ++i) {
-    Rgb8 c = overWhite(&img.pixels[4 * i]);
-    if (c.r != last.r || c.g != last.g || c.b != last.b) {
-      last = c;
-      lastLab = rgb8ToLab(c);
-    }
-    out.pixels[i] = lastLab;
-  }
+  LabCache lab;  // photos repeat colours a lot
+  for (size_t i = 0; i < img.size(); ++i) out.pixels[i] = lab(&img.pixels[4 * i]);
   return out;
 }
 

@@ -482,6 +482,11 @@ void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
   luv.resize(n * 3);
   uint32_t lastKey = 0xffffffffu;
   float last[3] = {0, 0, 0};
+  // Beyond the last colour, a direct-mapped cache of recent opaque colours
+  // (the conversion is a pure function of the key: the same floats).
+  constexpr uint32_t kCacheBits = 16;
+  std::vector<uint32_t> cacheKey(size_t(1) << kCacheBits, 0xffffffffu);
+  std::vector<float> cacheLuv(size_t(3) << kCacheBits);
   for (size_t i = 0; i < n; ++i) {
     const uint8_t* px = &img.pixels[4 * i];
     double c[3];
@@ -489,7 +494,11 @@ void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
     for (int k = 0; k < 3; ++k) c[k] = px[3] == 255 ? double(px[k]) : px[k] * a + 255.0 * (1 - a);
     uint32_t key =
         px[3] == 255 ? (uint32_t(px[0]) << 16 | uint32_t(px[1]) << 8 | px[2]) : 0xfffffffeu;
-    if (key != lastKey || key == 0xfffffffeu) {
+    const uint32_t slot = (key * 2654435761u) >> (32 - kCacheBits);
+    if (key != lastKey && key != 0xfffffffeu && cacheKey[slot] == key) {
+      for (int k = 0; k < 3; ++k) last[k] = cacheLuv[3 * slot + k];
+      lastKey = key;
+    } else if (key != lastKey || key == 0xfffffffeu) {
       const double x = 0.4125 * c[0] + 0.3576 * c[1] + 0.1804 * c[2];
       const double y = 0.2125 * c[0] + 0.7154 * c[1] + 0.0721 * c[2];
       const double z = 0.0193 * c[0] + 0.1192 * c[1] + 0.9502 * c[2];
@@ -501,6 +510,10 @@ void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
       last[1] = float(13 * L * (up - kUn));
       last[2] = float(13 * L * (vp - kVn));
       lastKey = key;
+      if (key != 0xfffffffeu) {
+        cacheKey[slot] = key;
+        for (int k = 0; k < 3; ++k) cacheLuv[3 * slot + k] = last[k];
+      }
     }
     luv[3 * i] = last[0];
     luv[3 * i + 1] = last[1];

@@ -190,7 +190,7 @@ Result<RegionGraph> buildRegionGraph(const LabelImage& labels, const ImageRGBA8&
 
   // Mean colour: CIELAB averaged over the pixels (alpha composited over white,
   // as color.h's toLab does), and the mean sRGB for display.
-  LabImage labImg = toLab(photo);
+  LabCache toLab;  // per pixel, as toLab(photo) would give, without the image
   std::vector<double> sum(size_t(n) * 6, 0.0);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -202,7 +202,7 @@ Result<RegionGraph> buildRegionGraph(const LabelImage& labels, const ImageRGBA8&
       bb.y0 = std::min(bb.y0, y);
       bb.x1 = std::max(bb.x1, x + 1);
       bb.y1 = std::max(bb.y1, y + 1);
-      const Lab& c = labImg.pixels[p];
+      const Lab c = toLab(&photo.pixels[p * 4]);
       double* s = &sum[r * 6];
       s[0] += c.L;
       s[1] += c.a;
@@ -224,7 +224,6 @@ Result<RegionGraph> buildRegionGraph(const LabelImage& labels, const ImageRGBA8&
     auto q = [](double v) { return uint8_t(std::min(255.0, std::max(0.0, v + 0.5))); };
     g.rgb[size_t(r)] = Rgb8{q(s[3] * inv), q(s[4] * inv), q(s[5] * inv)};
   }
-  labImg = LabImage{};
   sum = std::vector<double>{};
 
   // Features: each region must lie inside one feature.

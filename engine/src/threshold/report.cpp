@@ -57,6 +57,11 @@ std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& 
     for (const auto& t : opt.timings) w.key(t.first).value(t.second);
     w.endObject();
   }
+  if (!opt.cpuTimings.empty()) {
+    w.key("cpuTimings").beginObject();
+    for (const auto& t : opt.cpuTimings) w.key(t.first).value(t.second);
+    w.endObject();
+  }
   w.endObject();
   return w.str();
 }

@@ -238,6 +238,7 @@ Status Session::segment() {
   if (!hasImage()) return invalidArgument("no photo loaded");
   SegmentTimings t;
   Stopwatch clock;
+  CpuStopwatch cpu;
   // A new working size ("working-pixels" changed): a new working copy,
   // committed with the segmentation (on failure the old pair stays).
   ImageRGBA8 prevWork = work_;
@@ -250,7 +251,7 @@ Status Session::segment() {
       work_ = work.take();
     }
   }
-  Status s = segmentWorkingCopy(t, clock);
+  Status s = segmentWorkingCopy(t, clock, cpu);
   if (!s) {
     work_ = std::move(prevWork);
     return s;
@@ -262,7 +263,7 @@ Status Session::segment() {
 // segment() on the current working copy. Given labels and features are
 // checked against the photo or working size when set; a working size
 // changed since then is caught here.
-Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock) {
+Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu) {
   const ImageRGBA8& work = working();
   auto fits = [&](const IntImage& m) {
     return (m.width == work.width && m.height == work.height) ||
@@ -290,6 +291,7 @@ Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock) {
     labels = seg.take();
   }
   t.segment = clock.lap();
+  t.segmentCpu = cpu.lap();
   if (hasFeatures()) {
     auto split = splitByFeatures(labels, features);
     if (!split) return split.status();
@@ -306,6 +308,7 @@ Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock) {
   graph_ = graph.take();
   WT_RETURN_IF_ERROR(startOptimisation());
   t.graph = clock.lap();
+  t.graphCpu = cpu.lap();
   return Status::ok();
 }
 

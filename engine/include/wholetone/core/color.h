@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "wholetone/core/image.h"
 
@@ -52,6 +53,33 @@ inline Rgb8 overWhite(const uint8_t* p) {
   auto mix = [&](uint8_t c) { return uint8_t((int(c) * p[3] + 255 * (255 - p[3]) + 127) / 255); };
   return {mix(p[0]), mix(p[1]), mix(p[2])};
 }
+
+// rgb8ToLab(overWhite(px)) with the last colour and a direct-mapped cache
+// of 65536 recent colours (a pure function memoised: the same floats; photos
+// repeat colours, and a 12 MP photo otherwise spends ~0.5 s in cube roots).
+class LabCache {
+ public:
+  LabCache() : keys_(kSize, kEmpty), values_(kSize) {}
+  Lab operator()(const uint8_t* px) {
+    const Rgb8 c = overWhite(px);
+    const uint32_t key = uint32_t(c.r) << 16 | uint32_t(c.g) << 8 | c.b;
+    if (key == lastKey_) return last_;
+    const uint32_t slot = (key * 2654435761u) >> (32 - kBits);
+    if (keys_[slot] != key) {
+      keys_[slot] = key;
+      values_[slot] = rgb8ToLab(c);
+    }
+    lastKey_ = key;
+    return last_ = values_[slot];
+  }
+
+ private:
+  static constexpr uint32_t kBits = 16, kSize = 1u << kBits, kEmpty = 0xffffffffu;
+  std::vector<uint32_t> keys_;
+  std::vector<Lab> values_;
+  uint32_t lastKey_ = kEmpty;
+  Lab last_{};
+};
 
 // Whole images. Alpha is composited over white before conversion.
 // rgb8ToLab uses a 256-entry table for the transfer curve, so it is fast and

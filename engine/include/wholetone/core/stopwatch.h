@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <ctime>
 
 namespace wt {
 
@@ -26,6 +27,23 @@ class Stopwatch {
  private:
   using Clock = std::chrono::steady_clock;
   Clock::time_point start_;
+};
+
+// Process CPU milliseconds (std::clock), the same laps: stage timings that
+// stay meaningful when other jobs share the machine (the CLI's reports).
+class CpuStopwatch {
+ public:
+  CpuStopwatch() : start_(std::clock()) {}
+  double ms() const { return 1000.0 * double(std::clock() - start_) / CLOCKS_PER_SEC; }
+  void restart() { start_ = std::clock(); }
+  double lap() {
+    const double t = ms();
+    restart();
+    return t;
+  }
+
+ private:
+  std::clock_t start_;
 };
 
 }  // namespace wt

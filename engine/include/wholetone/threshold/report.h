@@ -32,6 +32,8 @@ struct ThresholdReportOptions {
   bool assignment = true;
   // Stage timings in milliseconds, in this order; empty: no "timings".
   std::vector<std::pair<std::string, double>> timings;
+  // The same stages in process CPU milliseconds; empty: no "cpuTimings".
+  std::vector<std::pair<std::string, double>> cpuTimings;
   // > 0: also "sweepsPerSec" and "visitsPerSec" over this annealing time.
   double annealMs = 0;
 };

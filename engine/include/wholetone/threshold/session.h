@@ -60,6 +60,7 @@ struct FixPoint {
 // relabelling), then the feature split, region graph and optimiser start.
 struct SegmentTimings {
   double segment = 0, graph = 0;
+  double segmentCpu = 0, graphCpu = 0;  // process CPU ms of the same stages
 };
 
 class Session {
@@ -183,7 +184,7 @@ class Session {
   Status requireSegmented() const;
   Status checkMap(const IntImage& m, const std::string& what) const;
   IntImage toWorkingMap(const IntImage& m) const;
-  Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock);
+  Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu);
   bool regionPixel(int region, int& x, int& y) const;
   Status startOptimisation();
   Status applyChanges(const std::vector<std::string>& names);
