@@ -143,11 +143,21 @@ test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s;
   assert.equal(restored.data[(fixedPx * 451 + fixedPx) * 4], before.data[(fixedPx * 451 + fixedPx) * 4]);
   assert.ok(await page.isHidden('#error'), await page.textContent('#error'));
 
-  // 2. Cancel once the huge photo is decoded and its segmentation is running.
+  // 2. Cancel once the huge photo is decoded and its segmentation is running:
+  // at full resolution (a working copy of the default megapixel segments in
+  // a few hundred ms, too fast to catch).
+  const segs = Number(await page.getAttribute('body', 'data-segmentations'));
+  await page.fill('[data-param="working-pixels"] input[type=number]', '0');
+  await page.dispatchEvent('[data-param="working-pixels"] input[type=number]', 'change');
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.segmentations) > n && document.body.dataset.state === 'done',
+    segs,
+    { timeout: 60000 },
+  );
   await openHugePhoto(page, 7300, 5470);
   await page.waitForSelector('body[data-state="segmenting"]', { timeout: 120000 });
   await page.waitForFunction(() =>
-    /huge\.jpg: 7300×5470/.test(document.getElementById('status').textContent),
+    /huge\.jpg: .*7300×5470/.test(document.getElementById('status').textContent),
   );
   t.diagnostic(`cancel during segmentation: ${await cancelAndTime()} ms`);
   await page.waitForFunction(

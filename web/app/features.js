@@ -91,7 +91,9 @@ export function checkRle(obj) {
 // onStrokeEnd() after the last.
 export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, onStrokeEnd }) {
   let width = 0,
-    height = 0;
+    height = 0; // the map: the photo's pixels
+  let ow = 0,
+    oh = 0; // the overlay canvas: the picture's (working copy's) pixels
   let map = null; // Int32Array | null (null: no features)
   let rle = null; // cached encoding of map, null when stale
   let brush = 1,
@@ -135,7 +137,9 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
     if (!visible) return;
     ctx.save();
     ctx.beginPath();
-    ctx.arc(cx + 0.5, cy + 0.5, r + 0.5, 0, 2 * Math.PI);
+    const sx = overlay.width / width,
+      sy = overlay.height / height; // photo -> overlay pixels
+    ctx.arc((cx + 0.5) * sx, (cy + 0.5) * sy, (r + 0.5) * sx, 0, 2 * Math.PI);
     if (erase) {
       ctx.globalCompositeOperation = 'destination-out';
       ctx.fillStyle = '#000';
@@ -150,36 +154,48 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
     for (let s = 1; s <= steps; ++s)
       stamp(Math.round(a.x + ((b.x - a.x) * s) / steps), Math.round(a.y + ((b.y - a.y) * s) / steps));
   }
-  // The overlay from the map: a tint per feature, boundaries opaque. With a
-  // box [x0, y0, x1, y1] only that part is redrawn (the end of a stroke
-  // costs the stroke's area, not the photo's).
+  // The overlay from the map: a tint per feature, boundaries opaque. The
+  // overlay canvas has the picture's (working copy's) size, ow x oh, and
+  // shows the photo-sized map sampled at each overlay pixel's centre, so a
+  // 40 MP photo costs a 1 MP canvas. With a box [x0, y0, x1, y1] (photo
+  // pixels) only that part is redrawn (the end of a stroke costs the
+  // stroke's area, not the photo's).
   function redraw(box) {
-    if (overlay.width !== width || overlay.height !== height) {
-      overlay.width = width;
-      overlay.height = height;
+    const w = ow || width,
+      h = oh || height;
+    if (overlay.width !== w || overlay.height !== h) {
+      overlay.width = w;
+      overlay.height = h;
       box = null;
     }
-    const x0 = box ? Math.max(0, box[0] - 1) : 0,
-      y0 = box ? Math.max(0, box[1] - 1) : 0;
-    const x1 = box ? Math.min(width - 1, box[2] + 1) : width - 1,
-      y1 = box ? Math.min(height - 1, box[3] + 1) : height - 1;
+    if (!width || !height) return;
+    const sx = w / width,
+      sy = h / height; // photo -> overlay pixels
+    const x0 = box ? Math.max(0, Math.floor(box[0] * sx) - 1) : 0,
+      y0 = box ? Math.max(0, Math.floor(box[1] * sy) - 1) : 0;
+    const x1 = box ? Math.min(w - 1, Math.ceil((box[2] + 1) * sx) + 1) : w - 1,
+      y1 = box ? Math.min(h - 1, Math.ceil((box[3] + 1) * sy) + 1) : h - 1;
     if (x1 < x0 || y1 < y0) return;
     const bw = x1 - x0 + 1,
       bh = y1 - y0 + 1;
     ctx.clearRect(x0, y0, bw, bh);
-    if (!map || !visible || !width) return;
+    if (!map || !visible) return;
+    // The map value under overlay pixel (x, y); outside: the value inside.
+    const mx = (x) => Math.min(width - 1, Math.floor(((Math.max(0, Math.min(w - 1, x)) + 0.5) * width) / w));
+    const my = (y) =>
+      Math.min(height - 1, Math.floor(((Math.max(0, Math.min(h - 1, y)) + 0.5) * height) / h));
+    const at = (x, y) => map[my(y) * width + mx(x)];
     const img = ctx.createImageData(bw, bh);
     const d = img.data;
     for (let y = y0; y <= y1; ++y)
       for (let x = x0; x <= x1; ++x) {
-        const i = y * width + x,
-          v = map[i],
+        const v = at(x, y),
           o = (y - y0) * bw + (x - x0);
         const edge =
-          (x + 1 < width && map[i + 1] !== v) ||
-          (y + 1 < height && map[i + width] !== v) ||
-          (x > 0 && map[i - 1] !== v) ||
-          (y > 0 && map[i - width] !== v);
+          (x + 1 < w && at(x + 1, y) !== v) ||
+          (y + 1 < h && at(x, y + 1) !== v) ||
+          (x > 0 && at(x - 1, y) !== v) ||
+          (y > 0 && at(x, y - 1) !== v);
         if (v < 0 && !edge) continue;
         const c = v < 0 ? [255, 255, 0] : colourOf(v);
         d[4 * o] = c[0];
@@ -218,6 +234,13 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
   target.addEventListener('pointercancel', end);
 
   return {
+    // The picture's size (the working copy), which the overlay canvas takes.
+    setOverlaySize(w, h) {
+      if (w === ow && h === oh) return;
+      ow = w;
+      oh = h;
+      redraw();
+    },
     // A new photo: no features.
     reset(w, h) {
       width = w;

@@ -162,7 +162,14 @@ function watchLongCall(promise) {
 // its segmentation has finished; until then Cancel goes back to it.
 function keepPrevious() {
   if (!state.previous)
-    state.previous = { photo: state.photo, fixes: state.fixes, width: state.width, height: state.height };
+    state.previous = {
+      photo: state.photo,
+      fixes: state.fixes,
+      width: state.width,
+      height: state.height,
+      workingWidth: state.workingWidth,
+      workingHeight: state.workingHeight,
+    };
 }
 function cancelWork() {
   const segmenting = engine.inFlight().includes('segment');
@@ -185,6 +192,8 @@ function cancelWork() {
     previousFeatures(state.previous);
     Object.assign(state, state.previous);
     state.previous = null;
+    painter.setOverlaySize(state.workingWidth, state.workingHeight);
+    applyBrushRadius();
     drawMarks();
     updateFixCount();
   }
@@ -369,6 +378,7 @@ async function afterLoad(loaded, name) {
   state.workingWidth = loaded.workingWidth; // the working copy: frames and views
   state.workingHeight = loaded.workingHeight;
   applyBrushRadius();
+  painter.setOverlaySize(loaded.workingWidth, loaded.workingHeight);
   state.fixes = [];
   await featuresForNewPhoto();
   drawMarks();
@@ -397,6 +407,7 @@ async function segment() {
     state.workingHeight = r.workingHeight;
     drawMarks();
     applyBrushRadius();
+    painter.setOverlaySize(r.workingWidth, r.workingHeight);
     status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
@@ -562,15 +573,28 @@ async function restoreEngine() {
     return;
   }
   try {
-    let restored = null; // the photo as the new worker decoded it
-    if (state.photo?.kind === 'bytes') restored = await call('load', { bytes: state.photo.bytes.slice(0) });
+    // The parameters first, so the photo is decoded and its working copy
+    // made as before (orientation, working size).
+    await call('setParams', { values: state.values });
+    let loaded = null; // the photo as the new worker decoded it
+    if (state.photo?.kind === 'bytes') loaded = await call('load', { bytes: state.photo.bytes.slice(0) });
     else if (state.photo)
-      restored = await call('setImage', {
+      loaded = await call('setImage', {
         pixels: state.photo.pixels.slice(0),
         width: state.photo.width,
         height: state.photo.height,
       });
-    await call('setParams', { values: state.values });
+    // For the viewport and the abstraction: the working copy's pixels and size.
+    const restored = loaded && {
+      width: loaded.workingWidth,
+      height: loaded.workingHeight,
+      pixels: loaded.pixels,
+    };
+    if (loaded) {
+      state.workingWidth = loaded.workingWidth;
+      state.workingHeight = loaded.workingHeight;
+      painter.setOverlaySize(loaded.workingWidth, loaded.workingHeight);
+    }
     if (state.photo) {
       if (painter.hasFeatures()) await pushFeatures();
       document.body.dataset.regions = (await call('segment', {})).regions;
@@ -612,7 +636,11 @@ async function openFile(file) {
 }
 
 $('sample').addEventListener('change', (e) => openUrl(e.target.value));
-$('file').addEventListener('change', (e) => openFile(e.target.files[0]));
+$('file').addEventListener('change', (e) => {
+  const f = e.target.files[0];
+  e.target.value = ''; // choosing the same file again (e.g. after Cancel) opens it again
+  openFile(f);
+});
 const drop = $('drop');
 drop.addEventListener('dragover', (e) => {
   e.preventDefault();

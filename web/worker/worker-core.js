@@ -109,8 +109,11 @@
         schedule(loop);
       }
     }
-    function start() {
+    function start(fresh) {
       if (!session.isSegmented()) throw new Error('segment the photo first');
+      // A new segmentation starts from a small slice again: the budget
+      // learnt on the previous graph may be far too large for this one.
+      if (fresh) budget = 200;
       running = true;
       lastFrame = -Infinity;
       queueLoop();
@@ -152,7 +155,7 @@
         const r = session.segment();
         send('segmented', msg.id, Object.assign(r, sizes()));
         if (view !== 'result') sendFrame(0);
-        start();
+        start(true);
       },
       anneal(msg) {
         start();
