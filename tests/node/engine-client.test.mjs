@@ -320,6 +320,8 @@ test('createWholetone (the embedding API) over the client: optimise, abort, erro
   assert.deepEqual(await wt.load(exif('orientation-6.jpg')), {
     width: 43,
     height: 64,
+    workingWidth: 43,
+    workingHeight: 64,
     orientation: 6,
     oriented: true,
     warning: null,
