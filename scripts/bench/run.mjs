@@ -1,7 +1,8 @@
 // run.mjs - the benchmark harness (see README "Benchmarks").
 //
-// Every stage file in scripts/bench/stages/*.mjs exports {name, photos,
-// args(photo, out), timeMs(json), peers?(ctx)}. For each photo the harness
+// Every stage file in scripts/bench/stages/*.mjs exports {name, photos or
+// inputs, args(photo, out, input), timeMs(json), extra?(json, input),
+// peers?(ctx)}; extra.goalMs, when given, is printed beside the median. For each photo the harness
 // runs `wholetone ARGS` natively and in wasm (node) alternately, BENCH_REPS
 // times (default 5), takes the median of timeMs(stdout JSON) for each, then
 // asks the stage's peers for their figures on the same input, and prints a
@@ -108,7 +109,7 @@ for (const stage of stages) {
     const kinds = input.nativeOnly ? ['native'] : ['native', 'wasm'];
     for (let i = 0; i < reps; ++i) {
       for (const kind of i % 2 ? [...kinds].reverse() : kinds) {
-        const r = runCli(kind, stage.args(input.path, out));
+        const r = runCli(kind, stage.args(input.path, out, input));
         times[kind].push(stage.timeMs(r.json, r));
         if (kind === 'native') lastJson = r.json;
       }
@@ -119,7 +120,7 @@ for (const stage of stages) {
       native: median(times.native),
       wasm: times.wasm.length ? median(times.wasm) : undefined,
       samples: times,
-      extra: stage.extra ? stage.extra(lastJson) : undefined,
+      extra: stage.extra ? stage.extra(lastJson, input) : undefined,
     };
     row.wasmRatio = row.wasm === undefined ? undefined : row.wasm / row.native;
     row.peers = stage.peers
@@ -153,6 +154,14 @@ for (const stage of stages) {
           .join(''),
       );
     });
+    // A stage's goal (extra.goalMs) beside the measurement.
+    if (row.extra && row.extra.goalMs !== undefined)
+      console.log(
+        `${''.padEnd(34)}goal < ${row.extra.goalMs} ms natively: ${fmt(row.native)} ms, ` +
+          (row.native < row.extra.goalMs
+            ? 'met'
+            : `missed (${(row.native / row.extra.goalMs).toFixed(2)}x the goal)`),
+      );
   }
 }
 mkdirSync(path.join(root, 'bench-results'), { recursive: true });
