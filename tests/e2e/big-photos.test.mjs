@@ -33,9 +33,15 @@ test('studio: a 12 MP EXIF-rotated JPEG, working copy, full-size export, fixes a
   // Fix a region black near the middle (a click cycles free -> black).
   const box = await page.locator('#view').boundingBox();
   const at = { x: box.width * 0.5, y: box.height * 0.55 };
+  const runs = Number(await page.getAttribute('body', 'data-progress'));
   await page.locator('#view').click({ position: at });
   await page.waitForFunction(() => /1 fixed region/.test(document.getElementById('fix-count').textContent));
-  await waitDone(page);
+  // The run the fix reheats, to its end (not the 'done' of the run before).
+  await page.waitForFunction(
+    (n) => Number(document.body.dataset.progress) > n && document.body.dataset.state === 'done',
+    runs,
+    { timeout: 120000 },
+  );
   const blackAt = async () => {
     const px = await canvasPixels(page, '#view');
     const x = Math.floor((at.x / box.width) * px.width),

@@ -51,8 +51,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // "restarts" multiplies the work of a run; the step budget bounds it anyway.
   if (!s.segment().isOk()) return 0;
 
+  // Labels and renders are at the working size ("working-pixels" may be
+  // fuzzed below the photo's pixels): within the photo, at least 1x1.
+  const int ww = s.working().width, wh = s.working().height;
+  if (ww < 1 || wh < 1 || ww > w || wh > h) abort();
   const wt::LabelImage& lab = s.labels();
-  if (lab.width != w || lab.height != h || lab.labels.size() != size_t(w) * size_t(h)) abort();
+  if (lab.width != ww || lab.height != wh || lab.labels.size() != size_t(ww) * size_t(wh)) abort();
   for (int32_t l : lab.labels)
     if (l < 0 || l >= lab.numRegions) abort();
 
@@ -74,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   wt::ImageRGBA8 out;
   s.renderResult(out);
-  if (out.width != w || out.height != h || out.pixels.size() != out.size() * 4) abort();
+  if (out.width != ww || out.height != wh || out.pixels.size() != out.size() * 4) abort();
   for (size_t i = 0; i < out.pixels.size(); i += 4) {
     const uint8_t v = out.pixels[i];
     if ((v != 0 && v != 255) || out.pixels[i + 1] != v || out.pixels[i + 2] != v) abort();
