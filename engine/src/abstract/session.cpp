@@ -45,12 +45,11 @@ Status AbstractSession::loadImage(const uint8_t* bytes, size_t size) {
   return Status::ok();
 }
 
-// The photo, or its working copy under "working-pixels" (fitToPixels and
-// resizeArea, as threshold/session.cpp makes it).
+// The photo, or its working copy under "working-pixels" (resize.h
+// workingSize and resizeArea, as threshold/session.cpp makes it).
 Status AbstractSession::adoptPhoto(ImageRGBA8 photo) {
-  const int64_t budget = int64_t(params_.get("working-pixels"));
-  int w = photo.width, h = photo.height;
-  if (budget > 0) fitToPixels(photo.width, photo.height, budget, w, h);
+  int w = 0, h = 0;
+  workingSize(photo.width, photo.height, int64_t(params_.get("working-pixels")), w, h);
   photoWidth_ = photo.width;
   photoHeight_ = photo.height;
   if (w == photo.width && h == photo.height) {

@@ -104,6 +104,12 @@ void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH)
   }
 }
 
+void workingSize(int width, int height, int64_t budget, int& outW, int& outH) {
+  outW = width;
+  outH = height;
+  if (budget > 0) fitToPixels(width, height, budget, outW, outH);
+}
+
 ImageRGBA8 downscaleBox(const ImageRGBA8& img, int f) {
   if (f < 1) f = 1;
   ImageRGBA8 out;

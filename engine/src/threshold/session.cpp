@@ -25,22 +25,11 @@ Status Session::loadImage(const uint8_t* bytes, size_t size) {
 }
 
 namespace {
-// The working size for a photo: the photo's own size when "working-pixels"
-// is 0 or the photo is within it, else resize.h's fitToPixels (the largest
-// size with the photo's aspect within the budget, at least 1 pixel a side;
-// a 1 x 40,000 photo under a 1,000-pixel budget becomes 1 x 1,000).
-void workingSizeFor(const ImageRGBA8& photo, const ParamSet& params, int& w, int& h) {
-  const int64_t budget = int64_t(params.get("working-pixels"));
-  w = photo.width;
-  h = photo.height;
-  if (budget > 0) fitToPixels(photo.width, photo.height, budget, w, h);
-}
-
 // A working copy by area averaging, or an empty image when the photo is
 // its own working copy.
 Result<ImageRGBA8> workingCopyFor(const ImageRGBA8& photo, const ParamSet& params) {
   int w = 0, h = 0;
-  workingSizeFor(photo, params, w, h);
+  workingSize(photo.width, photo.height, int64_t(params.get("working-pixels")), w, h);
   if (w == photo.width && h == photo.height) return ImageRGBA8();
   return resizeArea(photo, w, h);
 }
@@ -240,20 +229,21 @@ Status Session::segment() {
   Stopwatch clock;
   CpuStopwatch cpu;
   // A new working size ("working-pixels" changed): a new working copy,
-  // committed with the segmentation (on failure the old pair stays).
-  ImageRGBA8 prevWork = work_;
-  {
-    int w = 0, h = 0;
-    workingSizeFor(photo_, params_, w, h);
-    if (w != working().width || h != working().height) {
-      auto work = workingCopyFor(photo_, params_);
-      if (!work) return work.status();
-      work_ = work.take();
-    }
+  // committed with the segmentation (on failure the old pair stays; the
+  // old copy is only kept aside, never copied, when the size changes).
+  int w = 0, h = 0;
+  workingSize(photo_.width, photo_.height, int64_t(params_.get("working-pixels")), w, h);
+  const bool resized = w != working().width || h != working().height;
+  ImageRGBA8 prevWork;
+  if (resized) {
+    auto work = workingCopyFor(photo_, params_);
+    if (!work) return work.status();
+    prevWork = std::move(work_);
+    work_ = work.take();
   }
   Status s = segmentWorkingCopy(t, clock, cpu);
   if (!s) {
-    work_ = std::move(prevWork);
+    if (resized) work_ = std::move(prevWork);
     return s;
   }
   timings_ = t;

@@ -28,5 +28,10 @@ ImageRGBA8 downscaleBox(const ImageRGBA8& src, int factor);
 ImageRGBA8 resizeBilinear(const ImageRGBA8& src, int width, int height);
 // The largest size with the same aspect ratio and at most maxPixels pixels.
 void fitToPixels(int width, int height, int64_t maxPixels, int& outW, int& outH);
+// The working size of a photo under a pixel budget ("working-pixels"): the
+// photo's own size when the budget is 0 or the photo fits, else fitToPixels
+// (at least 1 pixel a side; never larger than the photo). Both sessions
+// (threshold/session.h, abstract/session.h) make their working copy so.
+void workingSize(int width, int height, int64_t budget, int& outW, int& outH);
 
 }  // namespace wt
