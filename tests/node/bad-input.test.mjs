@@ -175,7 +175,7 @@ const imageCases = [
       const rep = JSON.parse(readFileSync(out('f70k.json'), 'utf8'));
       assert.equal(rep.regions, 70000);
       assert.equal(rep.algorithm, 'default');
-      assert.ok(rep.visits <= 10000000 + 70000, `visits ${rep.visits}`);
+      assert.ok(rep.visits <= 3000000 + 70000, `visits ${rep.visits}`);
     }),
   ],
   [

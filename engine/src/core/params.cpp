@@ -212,8 +212,8 @@ const std::vector<ParamSpec> kParams = {
   {"restarts", T::Int, 3, 0, 1000, 1, "Restarts",
    "Default algorithm with w-area > 0: extra independent runs from derived seeds; the best is kept.", "anneal", "",
    ParamApply::Live, "", ""},
-  {"max-visits", T::Int, 10000000, 0, 2000000000, 100000, "Work bound",
-   "Default algorithm: at most this many region visits per run (0: no bound). When regions x the schedule's nominal sweeps (1,117 at cooling 0.99, patience 200) exceed three quarters of it, cooling and patience are compressed so the run still goes hot to cold within the bound; graphs up to ~6,700 regions are unaffected.",
+  {"max-visits", T::Int, 3000000, 0, 2000000000, 100000, "Work bound",
+   "Default algorithm: at most this many region visits per run (0: no bound). When regions x the schedule's nominal sweeps (1,117 at cooling 0.99, patience 200) exceed three quarters of it, cooling and patience are compressed so the run still goes hot to cold within the bound; graphs up to ~2,000 regions (a 1 MP working copy) are unaffected. The default is measured: on 12 MP photos (6,900 and 17,000 regions) a bound of 10,000,000 lowers the energy by only 0.02% (less than the spread between seeds) for 3x the time.",
    "anneal", "",
    ParamApply::Live, "", ""},
 

@@ -139,9 +139,12 @@ class Window {
         aL += m * L;
         aU += m * U;
         aV += m * V;
-        if (kMark && anyTrue(in & (d < vmark)))
-          markSpan(Lr, ur, vr, size_t(r) * size_t(w), x, std::min(x + 3, x1), fcx, dy2, hs2f, cL,
-                   cu, cv, wL, markD2, mark, list);
+        if (kMark) {
+          const V4i close = d < vmark;
+          if (anyTrue(in & close))
+            markSpan(close, size_t(r) * size_t(w), x, std::min(x + 3, x1), fcx, dy2, hs2f, mark,
+                     list);
+        }
         dx += four;
       }
       aN += rowN;
@@ -162,19 +165,20 @@ class Window {
 
  private:
   // EDISON's high speed-up: in-window pixels closer than markD2 in colour
-  // that have no mode yet join the current path.
-  static void markSpan(const float* Lr, const float* ur, const float* vr, size_t imageBase, int xa,
-                       int xb, float cx, float dy2, float hs2, float cL, float cu, float cv,
-                       float wL, float markD2, uint8_t* mark, std::vector<int32_t>* list) {
+  // that have no mode yet join the current path. close holds the block's
+  // lanes with d < markD2 (the same d as the scalar formula, computed in
+  // the vector); only those are looked at, pixels with a mode first, then
+  // the disc test in its scalar form.
+  static void markSpan(V4i close, size_t imageBase, int xa, int xb, float cx, float dy2, float hs2,
+                       uint8_t* mark, std::vector<int32_t>* list) {
     for (int x = xa; x <= xb; ++x) {
+      if (!close[x - xa]) continue;
+      uint8_t& m = mark[imageBase + size_t(x)];
+      if (m != 0) continue;
       const float dx = float(x) - cx;
       if (!(dx * dx + dy2 < hs2)) continue;
-      const float dL = Lr[x] - cL, du = ur[x] - cu, dv = vr[x] - cv;
-      const float d = wL * dL * dL + du * du + dv * dv;
-      if (d < markD2 && mark[imageBase + size_t(x)] == 0) {
-        mark[imageBase + size_t(x)] = 2;
-        list->push_back(int32_t(imageBase + size_t(x)));
-      }
+      m = 2;
+      list->push_back(int32_t(imageBase + size_t(x)));
     }
   }
 
@@ -357,10 +361,74 @@ void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regi
   R.count = next;
 }
 
-// Applies the unions in uf: new dense ids in order of the old ids' roots,
-// area-weighted modes (EDISON's step 4 of TransitiveClosure and Prune).
-void applyUnions(UnionFind& uf, Regions& R, std::vector<int32_t>& remap,
-                 std::vector<double>& modeBuf, std::vector<int64_t>& areaBuf) {
+// The regions' adjacency for stages 4 and 5: the distinct pairs (a < b) of
+// 4-adjacent regions, sorted. Fusion and pruning work on this list and on the
+// regions' modes and areas only; the pixels are relabelled once, at the end
+// (finishLabels). Every pass is a function of the *set* of adjacent pairs, so
+// this gives the same regions as passes over the pixels (which EDISON does),
+// at a fraction of the cost on big photos.
+struct Adjacency {
+  std::vector<uint64_t> pairs;  // (a << 32) | b, a < b, sorted, unique
+  std::vector<int64_t> start;   // scratch of sortUnique
+  std::vector<uint32_t> second;
+};
+
+// Sorts pairs (a << 32 | b, a < b < n) and drops repeats: a counting sort by
+// a, then each a's short list of b sorted on its own (O(pairs + n), where one
+// std::sort of millions of pairs took a tenth of a 12 MP segmentation).
+void sortUnique(std::vector<uint64_t>& v, int n, std::vector<int64_t>& start,
+                std::vector<uint32_t>& second) {
+  start.assign(size_t(n) + 1, 0);
+  for (uint64_t k : v) ++start[size_t(k >> 32) + 1];
+  for (size_t a = 0; a < size_t(n); ++a) start[a + 1] += start[a];
+  second.resize(v.size());
+  for (uint64_t k : v) second[size_t(start[size_t(k >> 32)]++)] = uint32_t(k & 0xffffffffu);
+  // start[a] is now the end of a's list (the beginning of a + 1's).
+  size_t out = 0, begin = 0;
+  for (size_t a = 0; a < size_t(n); ++a) {
+    const size_t end = size_t(start[a]);
+    std::sort(second.begin() + std::ptrdiff_t(begin), second.begin() + std::ptrdiff_t(end));
+    for (size_t j = begin; j < end; ++j)
+      if (j == begin || second[j] != second[j - 1]) v[out++] = (uint64_t(a) << 32) | second[j];
+    begin = end;
+  }
+  v.resize(out);
+}
+
+// Pairs of 4-adjacent pixels with different labels, once per pair of regions.
+void buildAdjacency(int w, int h, const std::vector<int32_t>& labels, int count, Adjacency& A) {
+  A.pairs.clear();
+  for (int y = 0; y < h; ++y) {
+    const int32_t* row = labels.data() + size_t(y) * size_t(w);
+    const int32_t* below = y + 1 < h ? row + w : nullptr;
+    uint64_t lastRight = ~uint64_t(0), lastDown = ~uint64_t(0);
+    for (int x = 0; x < w; ++x) {
+      const int32_t a = row[x];
+      auto key = [](int32_t p, int32_t q) {
+        return p < q ? (uint64_t(uint32_t(p)) << 32) | uint32_t(q)
+                     : (uint64_t(uint32_t(q)) << 32) | uint32_t(p);
+      };
+      if (x + 1 < w && row[x + 1] != a) {
+        const uint64_t k = key(a, row[x + 1]);
+        if (k != lastRight) A.pairs.push_back(lastRight = k);
+      }
+      if (below && below[x] != a) {
+        const uint64_t k = key(a, below[x]);
+        if (k != lastDown) A.pairs.push_back(lastDown = k);
+      }
+    }
+  }
+  sortUnique(A.pairs, count, A.start, A.second);
+}
+
+// Applies the unions in uf to the regions: new dense ids in order of the old
+// ids' roots (the smallest old id of each group, so ids stay in order of the
+// regions' first pixels), area-weighted modes summed in order of the old ids
+// (EDISON's step 4 of TransitiveClosure and Prune), the adjacency mapped to
+// the new ids, and toRegion (original region -> current) composed with it.
+void applyUnions(UnionFind& uf, Regions& R, Adjacency& A, std::vector<int32_t>& toRegion,
+                 std::vector<int32_t>& remap, std::vector<double>& modeBuf,
+                 std::vector<int64_t>& areaBuf) {
   const int n = R.count;
   remap.assign(size_t(n), -1);
   int next = 0;
@@ -383,40 +451,25 @@ void applyUnions(UnionFind& uf, Regions& R, std::vector<int32_t>& remap,
     const double inv = 1.0 / double(areaBuf[size_t(j)]);
     for (int k = 0; k < 3; ++k) modeBuf[3 * size_t(j) + size_t(k)] *= inv;
   }
-  for (auto& l : R.labels) l = remap[size_t(l)];
+  for (auto& t : toRegion) t = remap[size_t(t)];
+  size_t out = 0;
+  for (uint64_t k : A.pairs) {
+    const int32_t a = remap[size_t(k >> 32)], b = remap[size_t(k & 0xffffffffu)];
+    if (a != b)
+      A.pairs[out++] = a < b ? (uint64_t(uint32_t(a)) << 32) | uint32_t(b)
+                             : (uint64_t(uint32_t(b)) << 32) | uint32_t(a);
+  }
+  A.pairs.resize(out);
+  sortUnique(A.pairs, next, A.start, A.second);
   R.mode.swap(modeBuf);
   R.area.swap(areaBuf);
   R.count = next;
 }
 
-// Calls f(a, b) for every 4-adjacent pixel pair with different labels,
-// skipping immediate repeats of the same pair along a row.
-template <typename F>
-void forEachAdjacentPair(int w, int h, const std::vector<int32_t>& labels, F f) {
-  for (int y = 0; y < h; ++y) {
-    const int32_t* row = labels.data() + size_t(y) * size_t(w);
-    const int32_t* below = y + 1 < h ? row + w : nullptr;
-    int32_t lastA = -1, lastB = -1, lastC = -1, lastD = -1;
-    for (int x = 0; x < w; ++x) {
-      const int32_t a = row[x];
-      if (x + 1 < w && row[x + 1] != a && !(a == lastA && row[x + 1] == lastB)) {
-        lastA = a;
-        lastB = row[x + 1];
-        f(a, lastB);
-      }
-      if (below && below[x] != a && !(a == lastC && below[x] == lastD)) {
-        lastC = a;
-        lastD = below[x];
-        f(a, lastD);
-      }
-    }
-  }
-}
-
 // Stage 4: mode fusion (EDISON's transitive closure with InWindow; the L*
 // weighting applies when both modes are bright, since EDISON tests both
 // orders of each pair).
-void fuseModes(int w, int h, double brightL, Regions& R) {
+void fuseModes(double brightL, Regions& R, Adjacency& A, std::vector<int32_t>& toRegion) {
   UnionFind uf;
   std::vector<int32_t> remap;
   std::vector<double> modeBuf;
@@ -424,20 +477,23 @@ void fuseModes(int w, int h, double brightL, Regions& R) {
   for (int pass = 0; pass < kMaxFusePasses; ++pass) {
     uf.reset(R.count);
     bool merged = false;
-    forEachAdjacentPair(w, h, R.labels, [&](int32_t a, int32_t b) {
+    for (uint64_t k : A.pairs) {
+      const int32_t a = int32_t(k >> 32), b = int32_t(k & 0xffffffffu);
       const double* ma = &R.mode[3 * size_t(a)];
       const double* mb = &R.mode[3 * size_t(b)];
       const double dL = ma[0] - mb[0], du = ma[1] - mb[1], dv = ma[2] - mb[2];
       const double wL = (ma[0] > brightL && mb[0] > brightL) ? 4.0 : 1.0;
       if (wL * dL * dL + du * du + dv * dv < kFuseDistance2) merged |= uf.unite(a, b);
-    });
+    }
     if (!merged) break;
-    applyUnions(uf, R, remap, modeBuf, areaBuf);
+    applyUnions(uf, R, A, toRegion, remap, modeBuf, areaBuf);
   }
 }
 
-// Stage 5: pruning of regions smaller than minRegion (EDISON's Prune).
-void pruneSmall(int w, int h, int64_t minRegion, Regions& R) {
+// Stage 5: pruning of regions smaller than minRegion (EDISON's Prune): each
+// small region joins its adjacent region of closest mode (ties: the smaller
+// id), repeated until none is left.
+void pruneSmall(int64_t minRegion, Regions& R, Adjacency& A, std::vector<int32_t>& toRegion) {
   UnionFind uf;
   std::vector<int32_t> remap, best;
   std::vector<double> bestD, modeBuf;
@@ -459,16 +515,17 @@ void pruneSmall(int w, int h, int64_t minRegion, Regions& R) {
         best[size_t(a)] = b;
       }
     };
-    forEachAdjacentPair(w, h, R.labels, [&](int32_t a, int32_t b) {
+    for (uint64_t k : A.pairs) {
+      const int32_t a = int32_t(k >> 32), b = int32_t(k & 0xffffffffu);
       consider(a, b);
       consider(b, a);
-    });
+    }
     uf.reset(R.count);
     bool merged = false;
     for (int i = 0; i < R.count; ++i)
       if (best[size_t(i)] >= 0) merged |= uf.unite(i, best[size_t(i)]);
     if (!merged) break;  // small regions without neighbours (a tiny image)
-    applyUnions(uf, R, remap, modeBuf, areaBuf);
+    applyUnions(uf, R, A, toRegion, remap, modeBuf, areaBuf);
   }
 }
 
@@ -565,17 +622,25 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
   std::vector<float> mode;
   meanShiftFilter(planes, hs, hr, speed, mode);
 
-  // Stages 3-5.
+  // Stages 3-5: components, then fusion and pruning on their adjacency.
   Regions R;
   connectModes(w, h, mode, kConnectLuv / hr, R);
-  fuseModes(w, h, kBrightL / hr, R);
-  if (minRegion > 1) pruneSmall(w, h, minRegion, R);
+  Adjacency A;
+  buildAdjacency(w, h, R.labels, R.count, A);
+  std::vector<int32_t> toRegion(size_t(R.count));
+  for (int i = 0; i < R.count; ++i) toRegion[size_t(i)] = i;
+  fuseModes(kBrightL / hr, R, A, toRegion);
+  if (minRegion > 1) pruneSmall(minRegion, R, A, toRegion);
 
+  // Every region is 4-connected (components of 4-neighbours, joined only to
+  // 4-adjacent ones) and the ids follow the regions' first pixels (see
+  // applyUnions), so this is already relabelConnected's labelling.
   LabelImage out;
   out.width = w;
   out.height = h;
   out.labels.swap(R.labels);
-  relabelConnected(out);
+  for (auto& l : out.labels) l = toRegion[size_t(l)];
+  out.numRegions = R.count;
   return out;
 }
 

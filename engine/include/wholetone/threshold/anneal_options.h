@@ -32,7 +32,7 @@ struct AnnealOptions {
   double randomProposal = 0.05;  // probability of proposing a random other colouring
   double reheat = 5;             // temperature added by a live change
   int restarts = 0;              // default algorithm: extra runs from derived seeds
-  int64_t maxVisits = 10000000;  // default algorithm: work bound per run (0: none)
+  int64_t maxVisits = 3000000;   // default algorithm: work bound per run (0: none)
 };
 Status validateAnnealOptions(const AnnealOptions& o);
 // From registry group "anneal"; validated.

@@ -38,7 +38,7 @@
 //  - the uphill rule: the survival count restarts while more than 5% of a
 //    sweep's visits still accept an uphill move (countUphill()): with T0 =
 //    100 the paper's rule can stop while the system is hot;
-//  - the work bound "max-visits" (default 10,000,000 region visits per run;
+//  - the work bound "max-visits" (default 3,000,000 region visits per run;
 //    0 = none): the schedule's nominal length is S = ceil(ln 10^-4 / ln
 //    cooling) + patience sweeps (nominalSweeps(): T0 down to T0 / 10^4, then
 //    the patience; 1,117 for 0.99 and 200). When N x S exceeds the annealing
@@ -47,9 +47,11 @@
 //    (>= 1), so the run still goes hot to cold within B; the annealing also
 //    ends when the run has made B visits (afterSweep()), and the polish when
 //    it has made max-visits (polishBudgetSpent(); plus at most one visit's
-//    cost). Graphs up to ~6,700 regions (typical photos) are unaffected;
-//    e.g. 70,000 one-pixel regions anneal at most 107 sweeps at cooling
-//    0.900 with patience 19. The bound counts visits, never time, so
+//    cost). Graphs up to ~2,000 regions (a 1 MP working copy) are
+//    unaffected; e.g. 70,000 one-pixel regions anneal at most 32 sweeps.
+//    Why 3,000,000 (measured on 12 MP photos of 6,900 and 17,000 regions,
+//    3 seeds): 10,000,000 visits lower the final energy by 0.02%, less than
+//    the spread between seeds (0.06-0.08%), for 3x the annealing time. The bound counts visits, never time, so
 //    results do not depend on machine speed. A reheat starts a fresh bound;
 //    restarts each get their own (start());
 //  - with w_area > 0, C_area may be linearised while annealing
