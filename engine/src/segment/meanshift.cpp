@@ -133,12 +133,15 @@ class Window {
         const V4 dL = L - vcL, du = U - vcu, dv = V - vcv;
         const V4 d = vwL * dL * dL + du * du + dv * dv;
         const V4i in = (d < one) & (dx * dx < vrem);
-        const V4 m = mask(in, one);
-        rowN += m;
-        aX += m * dx;
-        aL += m * L;
-        aU += m * U;
-        aV += m * V;
+        // Masking (the lanes outside get +0) rather than multiplying by 0/1:
+        // the same sums bit for bit (an accumulator that starts at +0 never
+        // holds -0, so adding +0 or -0 leaves it unchanged), fewer
+        // multiplications.
+        rowN += mask(in, one);
+        aX += mask(in, dx);
+        aL += mask(in, L);
+        aU += mask(in, U);
+        aV += mask(in, V);
         if (kMark) {
           const V4i close = d < vmark;
           if (anyTrue(in & close))
@@ -533,10 +536,11 @@ void pruneSmall(int64_t minRegion, Regions& R, Adjacency& A, std::vector<int32_t
 // values go through the sRGB/D65 matrix *without* linearisation, then the
 // CIE L*u*v* formulas (Lt = 0.008856, 903.3 below it). hr = 6.5 is tuned for
 // this scale. Alpha is composited over white first, as toLuv does.
-void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
+// Each pixel's L*u*v* goes to put(i, L, u, v), in pixel order.
+template <typename Put>
+void edisonLuv(const ImageRGBA8& img, Put put) {
   constexpr double kUn = 0.19784977571475, kVn = 0.46834507665248;
   const size_t n = img.size();
-  luv.resize(n * 3);
   uint32_t lastKey = 0xffffffffu;
   float last[3] = {0, 0, 0};
   // Beyond the last colour, a direct-mapped cache of recent opaque colours
@@ -572,9 +576,7 @@ void edisonLuv(const ImageRGBA8& img, std::vector<float>& luv) {
         for (int k = 0; k < 3; ++k) cacheLuv[3 * slot + k] = last[k];
       }
     }
-    luv[3 * i] = last[0];
-    luv[3 * i + 1] = last[1];
-    luv[3 * i + 2] = last[2];
+    put(i, last[0], last[1], last[2]);
   }
 }
 
@@ -596,12 +598,8 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
   const int w = photo.width, h = photo.height;
   const size_t n = photo.size();
 
-  // Stage 1: CIELUV, normalised by hr, as planes.
-  std::vector<float> luv;
-  if (colour == 0)
-    edisonLuv(photo, luv);
-  else
-    toLuv(photo, luv);
+  // Stage 1: CIELUV, normalised by hr, as planes (written straight into
+  // them: a 12 MP photo's interleaved copy alone would be 144 MB).
   RangePlanes planes;
   planes.w = w;
   planes.h = h;
@@ -611,11 +609,24 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
   planes.u.assign(np, kFar);
   planes.v.assign(np, kFar);
   const float invHr = float(1.0 / hr);
-  for (size_t i = 0; i < n; ++i) {
-    const size_t q = planes.at(i);
-    planes.L[q] = luv[3 * i] * invHr;
-    planes.u[q] = luv[3 * i + 1] * invHr;
-    planes.v[q] = luv[3 * i + 2] * invHr;
+  size_t q = 0;  // planes index of pixel i (row by row, skipping the padding)
+  int x = 0;
+  auto put = [&](size_t, float L, float u, float v) {
+    planes.L[q] = L * invHr;
+    planes.u[q] = u * invHr;
+    planes.v[q] = v * invHr;
+    ++q;
+    if (++x == w) {
+      x = 0;
+      q += size_t(kPad);
+    }
+  };
+  if (colour == 0) {
+    edisonLuv(photo, put);
+  } else {
+    std::vector<float> luv;
+    toLuv(photo, luv);
+    for (size_t i = 0; i < n; ++i) put(i, luv[3 * i], luv[3 * i + 1], luv[3 * i + 2]);
   }
 
   // Stage 2: filtering.

@@ -177,17 +177,22 @@ Result<LabelImage> runSlico(const ImageRGBA8& p, const ParamSet& s) {
 
 // One row per segmenter in this build ("method" choice name -> function);
 // choices without a row are reported as not available.
+// canonical: the segmenter's own labels are already relabelConnected's
+// (4-connected regions numbered in raster order of first pixel; see
+// meanshift.cpp, and the test that checks it), so segment() need not pay a
+// second pass over the pixels (a quarter of a second at 12 MP).
 struct SegmenterRow {
   const char* method;
   SegmenterFn run;
+  bool canonical;
 };
 const SegmenterRow kSegmenters[] = {
-    {"meanshift", &segmentMeanShift},
-    {"fh", &detail::segmentFh},
-    {"slic", &runSlic},
-    {"slico", &runSlico},
-    {"quickshift", &segmentQuickShift},
-    {"regiongrowth", &segmentRegionGrowth},
+    {"meanshift", &segmentMeanShift, true},
+    {"fh", &detail::segmentFh, false},
+    {"slic", &runSlic, false},
+    {"slico", &runSlico, false},
+    {"quickshift", &segmentQuickShift, false},
+    {"regiongrowth", &segmentRegionGrowth, false},
 };
 
 }  // namespace
@@ -210,8 +215,12 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
                            " RGBA");
   const std::string method = params.getChoice("method");
   SegmenterFn run = nullptr;
+  bool canonical = false;
   for (const SegmenterRow& row : kSegmenters)
-    if (method == row.method) run = row.run;
+    if (method == row.method) {
+      run = row.run;
+      canonical = row.canonical;
+    }
   if (!run) return invalidArgument("segmenter '" + method + "' is not available in this build");
 
   Stopwatch clock;
@@ -221,12 +230,13 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
     out.width = photo.width;
     out.height = photo.height;
     out.labels.assign(photo.size(), 0);
+    out.numRegions = 1;
   } else {
     Result<LabelImage> r = run(photo, params);
     if (!r) return r.status();
     out = r.take();
+    if (!canonical) relabelConnected(out);
   }
-  relabelConnected(out);
   WT_RETURN_IF_ERROR(checkRegionLimit(out.numRegions, params, "the " + method + " segmentation"));
   if (stats) stats->milliseconds = clock.ms();
   return out;

@@ -180,6 +180,27 @@ TEST_CASE("meanshift: deterministic, dense ids, 4-connected, regions >= min-regi
     }
 }
 
+// segment() skips its relabelConnected pass for mean shift (segment.cpp,
+// "canonical"): the labels must already be exactly what that pass gives.
+TEST_CASE("meanshift: labels are already canonical (relabelConnected changes nothing)",
+          "[meanshift]") {
+  auto rose = loadImageFile(sourceDir() + "/tests/data/small.png");
+  REQUIRE(rose.isOk());
+  std::vector<ImageRGBA8> images = {rose.value(), halves(64, 48, 60, 190, 40, 11),
+                                    halves(33, 17, 0, 255, 90, 3)};
+  for (const ImageRGBA8& img : images)
+    for (int minRegion : {0, 1, 20, 300})
+      for (const char* speed : {"none", "medium", "high"}) {
+        auto r = segmentMeanShift(img, msParams(4, 6.5, minRegion, speed));
+        REQUIRE(r.isOk());
+        LabelImage again = r.value();
+        relabelConnected(again);
+        INFO(img.width << "x" << img.height << " min-region " << minRegion << " " << speed);
+        CHECK(again.numRegions == r.value().numRegions);
+        CHECK(again.labels == r.value().labels);
+      }
+}
+
 TEST_CASE("meanshift: speed-ups agree closely with exact filtering", "[meanshift]") {
   WT_REQUIRE_SHARED_DATA(dir);
   // A downscaled photo keeps the exact run short.
