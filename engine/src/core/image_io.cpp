@@ -344,7 +344,50 @@ std::vector<uint8_t> encodePngRGBA(const ImageRGBA8& img) {
   return out;
 }
 
+namespace {
+
+// A picture of only black (0) and white (255) as a 1-bit greyscale PNG: an
+// eighth of the data to deflate (a 12 MP black-and-white result took a
+// quarter of a second through stb's 8-bit writer, which also tries five
+// row filters) and files several times smaller; every PNG reader takes it.
+std::vector<uint8_t> encodePngBilevel(int width, int height, const std::vector<uint8_t>& grey) {
+  const size_t rowBytes = (size_t(width) + 7) / 8;
+  std::vector<uint8_t> raw(size_t(height) * (rowBytes + 1), 0);
+  for (int y = 0; y < height; ++y) {
+    uint8_t* row = &raw[size_t(y) * (rowBytes + 1)];
+    row[0] = 0;  // filter None: the bits are already mostly long runs
+    const uint8_t* g = grey.data() + size_t(y) * size_t(width);
+    for (int x = 0; x < width; ++x)
+      if (g[x]) row[1 + size_t(x >> 3)] |= uint8_t(0x80u >> (x & 7));
+  }
+  int zlen = 0;
+  unsigned char* z = stbi_zlib_compress(raw.data(), int(raw.size()), &zlen, 8);
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::vector<uint8_t> ihdr;
+  putBE32(ihdr, uint32_t(width));
+  putBE32(ihdr, uint32_t(height));
+  ihdr.push_back(1);  // bit depth
+  ihdr.push_back(0);  // greyscale
+  ihdr.push_back(0);
+  ihdr.push_back(0);
+  ihdr.push_back(0);
+  pngChunk(out, "IHDR", ihdr.data(), ihdr.size());
+  pngChunk(out, "IDAT", z, size_t(zlen));
+  pngChunk(out, "IEND", nullptr, 0);
+  STBIW_FREE(z);
+  return out;
+}
+
+}  // namespace
+
 std::vector<uint8_t> encodePngGray8(int width, int height, const std::vector<uint8_t>& grey) {
+  bool bilevel = width > 0 && height > 0;
+  for (uint8_t v : grey)
+    if (v != 0 && v != 255) {
+      bilevel = false;
+      break;
+    }
+  if (bilevel) return encodePngBilevel(width, height, grey);
   std::vector<uint8_t> out;
   stbi_write_png_to_func(writeFunc, &out, width, height, 1, grey.data(), width);
   return out;

@@ -41,6 +41,36 @@ TEST_CASE("PNG encode/decode round trip, 8-bit RGBA and 16-bit grey", "[image]")
   CHECK(info.value().is16Bit);
 }
 
+TEST_CASE("grey PNGs: black and white only is written with 1 bit per pixel", "[image]") {
+  // Widths around the byte boundary, one row and several.
+  for (int w : {1, 7, 8, 9, 17, 64})
+    for (int h : {1, 5}) {
+      std::vector<uint8_t> bw(size_t(w) * size_t(h));
+      for (size_t i = 0; i < bw.size(); ++i) bw[i] = (i * 7 + i / 3) % 5 < 2 ? 0 : 255;
+      auto png = encodePngGray8(w, h, bw);
+      REQUIRE(png.size() > 29);
+      INFO(w << "x" << h);
+      CHECK(png[24] == 1);  // IHDR bit depth
+      CHECK(png[25] == 0);  // greyscale
+      auto back = decodeImage(png.data(), png.size());
+      REQUIRE(back.isOk());
+      REQUIRE(back.value().width == w);
+      REQUIRE(back.value().height == h);
+      bool same = true;
+      for (size_t i = 0; i < bw.size(); ++i)
+        same &= back.value().pixels[4 * i] == bw[i] && back.value().pixels[4 * i + 3] == 255;
+      CHECK(same);
+      CHECK(encodePngGray8(w, h, bw) == png);  // deterministic bytes
+    }
+  // Any other grey level (anti-aliased edges): 8 bits, exact.
+  std::vector<uint8_t> grey = {0, 255, 128, 0, 255, 1};
+  auto png = encodePngGray8(3, 2, grey);
+  CHECK(png[24] == 8);
+  auto back = decodeImage(png.data(), png.size());
+  REQUIRE(back.isOk());
+  for (size_t i = 0; i < grey.size(); ++i) CHECK(back.value().pixels[4 * i] == grey[i]);
+}
+
 TEST_CASE("bad image bytes give clear errors and no large allocation", "[image][bad]") {
   auto zero = decodeImage(nullptr, 0);
   CHECK(zero.status().code() == StatusCode::BadData);

@@ -88,6 +88,8 @@ Result<IntImage> loadIntImageFile(const std::string& path, const DecodeOptions& 
 
 // PNG encoding (deterministic bytes for the same pixels).
 std::vector<uint8_t> encodePngRGBA(const ImageRGBA8& img);
+// Grey pictures; one of only 0 and 255 (a black-and-white result) is written
+// with 1 bit per pixel, anything else with 8.
 std::vector<uint8_t> encodePngGray8(int width, int height, const std::vector<uint8_t>& grey);
 // 16-bit greyscale PNG; used for label images (ids up to 65535).
 std::vector<uint8_t> encodePngGray16(int width, int height, const std::vector<uint16_t>& values);
