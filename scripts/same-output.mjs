@@ -16,7 +16,8 @@
 //    recursively; RENAMED lists renamed keys) is unchanged, with new keys
 //    added (a report that gained fields);
 //  - "re-encoded": an SVG whose bytes differ but which rsvg-convert renders
-//    the same (at most 0.1 % of pixels off by more than 16 levels).
+//    the same (at most 0.1 % of pixels off by more than 16 levels), or a
+//    PNG whose bytes differ but whose pixels are equal.
 // Photos: tests/data and, where present, ../shared/data.
 // Prints one line per case and "same-output: N same, N extended, N
 // re-encoded, N differ"; exit 1 on any real difference.
@@ -25,7 +26,7 @@ import { createRequire } from 'node:module';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { decodePng } from '../tests/node/png.mjs';
+import { decodePng, rgba } from '../tests/node/png.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const args = process.argv.slice(2);
@@ -341,6 +342,21 @@ function rendersTheSame(fa, fb) {
   return off <= 0.001 * x.width * x.height;
 }
 
+// PNGs of other bytes but the same pixels (e.g. a black-and-white picture
+// written with 1 bit per pixel instead of 8).
+function samePixels(x, y) {
+  try {
+    const a = decodePng(x),
+      b = decodePng(y);
+    if (a.width !== b.width || a.height !== b.height) return false;
+    const pa = rgba(a),
+      pb = rgba(b);
+    return pa.length === pb.length && pa.every((v, i) => v === pb[i]);
+  } catch {
+    return false;
+  }
+}
+
 // [kind, message] per file that is not byte-identical; kind is 'extended',
 // 're-encoded' or 'differ'.
 function compareDirs(a, b) {
@@ -377,6 +393,9 @@ function compareDirs(a, b) {
       same = blankMs(tx) === blankMs(ty);
     } else if (f.endsWith('.svg') && rendersTheSame(fa, fb)) {
       diffs.push(['re-encoded', `${f} renders the same`]);
+      continue;
+    } else if (f.endsWith('.png') && samePixels(x, y)) {
+      diffs.push(['re-encoded', `${f} has the same pixels`]);
       continue;
     }
     if (!same) diffs.push(['differ', `${f} differs`]);

@@ -1,6 +1,7 @@
 // png.mjs - minimal PNG reading and writing for the tests and dev scripts:
-// decodePng reads the 8-bit non-interlaced PNGs the engine, Chromium's
-// screenshots and rsvg-convert write (grey, grey+alpha, RGB, RGBA; filters
+// decodePng reads the non-interlaced PNGs the engine, Chromium's screenshots
+// and rsvg-convert write (8-bit grey, grey+alpha, RGB, RGBA, and the
+// engine's 1-bit grey black-and-white results, widened to 0/255; filters
 // 0-4); encodeGreyPng writes small label maps (feature PNGs).
 import { deflateSync, crc32, inflateSync } from 'node:zlib';
 
@@ -10,7 +11,8 @@ export function decodePng(buf) {
   let off = 8,
     width = 0,
     height = 0,
-    type = -1;
+    type = -1,
+    depth = 8;
   const idat = [];
   while (off < buf.length) {
     const len = buf.readUInt32BE(off),
@@ -19,24 +21,28 @@ export function decodePng(buf) {
     if (kind === 'IHDR') {
       width = d.readUInt32BE(0);
       height = d.readUInt32BE(4);
-      if (d[8] !== 8 || d[12] !== 0) throw new Error('decodePng: only 8-bit, non-interlaced PNGs');
+      depth = d[8];
       type = d[9];
+      if (!(depth === 8 || (depth === 1 && type === 0)) || d[12] !== 0)
+        throw new Error('decodePng: only 8-bit (or 1-bit grey), non-interlaced PNGs');
     }
     if (kind === 'IDAT') idat.push(d);
     off += 12 + len;
   }
   const channels = { 0: 1, 2: 3, 4: 2, 6: 4 }[type];
   if (!channels) throw new Error(`decodePng: colour type ${type} is not supported`);
+  // Filters work on bytes, with bpp = 1 for sub-byte depths.
+  const bpp = depth === 8 ? channels : 1;
   const raw = inflateSync(Buffer.concat(idat)),
-    stride = width * channels,
+    stride = depth === 8 ? width * channels : Math.ceil(width / 8),
     data = new Uint8Array(stride * height);
   for (let y = 0; y < height; ++y) {
     const f = raw[y * (stride + 1)];
     for (let x = 0; x < stride; ++x) {
       const r = raw[y * (stride + 1) + 1 + x];
-      const a = x >= channels ? data[y * stride + x - channels] : 0,
+      const a = x >= bpp ? data[y * stride + x - bpp] : 0,
         b = y ? data[(y - 1) * stride + x] : 0,
-        c = x >= channels && y ? data[(y - 1) * stride + x - channels] : 0;
+        c = x >= bpp && y ? data[(y - 1) * stride + x - bpp] : 0;
       const p = a + b - c,
         pa = Math.abs(p - a),
         pb = Math.abs(p - b),
@@ -44,6 +50,13 @@ export function decodePng(buf) {
       data[y * stride + x] =
         (r + [0, a, b, (a + b) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? b : c][f]) & 255;
     }
+  }
+  if (depth === 1) {
+    const grey = new Uint8Array(width * height);
+    for (let y = 0; y < height; ++y)
+      for (let x = 0; x < width; ++x)
+        grey[y * width + x] = (data[y * stride + (x >> 3)] >> (7 - (x & 7))) & 1 ? 255 : 0;
+    return { width, height, channels, data: grey };
   }
   return { width, height, channels, data };
 }

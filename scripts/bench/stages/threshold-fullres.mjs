@@ -35,10 +35,27 @@ function photo40mp() {
 const GOALS = { '12MP': 5000, '40MP': 20000 };
 const cpuTotal = (json) => json.cpuTimings.total;
 
+// The phone-like JPEG: the same photo upscaled with a little grain
+// (tests/e2e/big-photo.mjs, made in Chromium by the e2e tier or by
+// `node scripts/bench/web.mjs --only big`, cached under build/photos/).
+// Grain gives mean shift about 2.5x the regions and windows of the smooth
+// copy, so it is the harder and more realistic case.
+function grainy12mp() {
+  const file = path.join(root, 'build/photos/coffee-4000x3000-o1.jpg');
+  if (existsSync(file))
+    return [{ label: 'coffee 12MP grainy JPEG', path: file, nativeOnly: true, goal: '12MP' }];
+  console.error(
+    'threshold-fullres: no build/photos/coffee-4000x3000-o1.jpg (made by the e2e tier or ' +
+      '`node scripts/bench/web.mjs --only big`): the grainy 12 MP row is skipped',
+  );
+  return [];
+}
+
 export default {
   name: 'threshold-fullres',
   inputs: ({ photo12mp }) => [
     { label: 'coffee 12MP 4000x3000', path: photo12mp(), nativeOnly: true, goal: '12MP' },
+    ...grainy12mp(),
     { label: 'coffee 40MP 7300x5470', path: photo40mp(), nativeOnly: true, goal: '40MP' },
     { label: 'coffee 12MP, 3 MP working', path: photo12mp(), nativeOnly: true, working: 3e6 },
     { label: 'coffee 12MP, 1 MP working', path: photo12mp(), nativeOnly: true, working: 1e6 },
