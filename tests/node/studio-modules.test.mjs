@@ -145,9 +145,7 @@ test('registry: every parameter says how it applies, and the studio knows what t
   assert.ok(names(registry.sendsAtOnce).includes('cooling'));
   assert.deepEqual(names((p) => p.apply === 'restart').sort(), [
     'algorithm',
-    'exponent',
     'initial-temperature',
-    'p',
     'seed',
   ]);
   // Segmenters' own parameters show only for their segmenter (slico shares slic's).

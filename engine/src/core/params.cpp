@@ -174,10 +174,10 @@ const std::vector<ParamSpec> kParams = {
    ParamApply::Live, "", ""},
   {"exponent", T::Float, 0.2, 0.01, 1, 0.01, "Contrast exponent",
    "Exponent applied to colour differences in C_alike and C_opp (paper: 1/5).", "energy", "",
-   ParamApply::Restart, "", ""},
+   ParamApply::Live, "", ""},
   {"p", T::Float, 2, 1, 100, 0.1, "Feature penalty",
    "p_ij for boundaries between different high-level features (>= 1).", "energy", "",
-   ParamApply::Restart, "", ""},
+   ParamApply::Live, "", ""},
 
   // ---- optimiser (Xu & Kaplan sections 4 and 6) ------------------------------
   {"subgraph", T::Int, 4, 1, 8, 1, "Subgraph size",

@@ -289,6 +289,15 @@ Status Annealer::setWeights(const Weights& w) {
   return Status::ok();
 }
 
+Status Annealer::setContrast(double exponent, double p) {
+  if (!g_) return invalidArgument("annealer: not initialised");
+  WT_RETURN_IF_ERROR(energy_.setContrast(exponent, p));
+  scale_ = wt::temperatureScale(opt_.unit, energy_);
+  refreshBest();
+  reheat();
+  return Status::ok();
+}
+
 Status Annealer::setTargetArea(double t) {
   if (!g_) return invalidArgument("annealer: not initialised");
   WT_RETURN_IF_ERROR(energy_.setTargetArea(t));

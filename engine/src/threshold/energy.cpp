@@ -275,6 +275,19 @@ Status Energy::setWeights(const Weights& w) {
   return Status::ok();
 }
 
+Status Energy::setContrast(double exponent, double p) {
+  EnergyParams next = params_;
+  next.exponent = exponent;
+  next.p = p;
+  WT_RETURN_IF_ERROR(validateEnergyParams(next));
+  params_ = next;
+  if (!g_) return Status::ok();
+  alike_.init(*g_, exponent, p);
+  opp_.init(*g_, exponent);
+  rebuildFused();
+  return setAssignment(b_);
+}
+
 Status Energy::setTargetArea(double t) {
   if (!std::isfinite(t) || t < 0 || t > 1)
     return invalidArgument("target-area = " + formatNumber(t) + " is outside [0, 1]");

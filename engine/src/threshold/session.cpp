@@ -94,12 +94,13 @@ void Session::dropSegmentation() {
 
 // Applies changed parameters as the registry says (ParamSpec::apply): live
 // ones to the running optimisation, once per kind (one reheat per kind,
-// however many weights changed); restart ones (among them the exponent and
-// p, which change every edge's cost) start a fresh run; the others wait for
-// the next segment() or photo, or only change the picture or the export.
+// however many weights changed; the exponent and p rebuild the edge costs
+// but keep the assignment, like a weight); restart ones start a fresh run;
+// the others wait for the next segment() or photo, or only change the
+// picture or the export.
 Status Session::applyChanges(const std::vector<std::string>& names) {
   if (!isSegmented()) return Status::ok();
-  bool weights = false, target = false, options = false, fresh = false;
+  bool weights = false, target = false, contrast = false, options = false, fresh = false;
   for (const auto& name : names) {
     const ParamSpec* s = findParam(name);
     if (!s) continue;
@@ -109,6 +110,8 @@ Status Session::applyChanges(const std::vector<std::string>& names) {
       continue;
     else if (name == "target-area")
       target = true;
+    else if (name == "exponent" || name == "p")
+      contrast = true;
     else if (std::strcmp(s->group, "energy") == 0)
       weights = true;
     else
@@ -119,6 +122,7 @@ Status Session::applyChanges(const std::vector<std::string>& names) {
   if (!e) return e.status();
   if (weights) WT_RETURN_IF_ERROR(annealer_.setWeights(e.value().weights));
   if (target) WT_RETURN_IF_ERROR(annealer_.setTargetArea(e.value().targetArea));
+  if (contrast) WT_RETURN_IF_ERROR(annealer_.setContrast(e.value().exponent, e.value().p));
   if (options) {
     auto o = annealOptionsFrom(params_);
     if (!o) return o.status();

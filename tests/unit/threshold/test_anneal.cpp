@@ -385,3 +385,51 @@ TEST_CASE("annealer: the work bound max-visits compresses the default schedule",
   CHECK(pe.steps >= 200);
   CHECK(pe.sinceBest == 200);
 }
+
+// Issue 17, item 1: the exponent and p sliders keep the picture. A change
+// rebuilds C_alike's and C_opp's costs, keeps the current assignment and the
+// best (re-evaluated on the new costs) and reheats, like a weight; the
+// picture right after it is as good as the one before, far from noise.
+TEST_CASE("annealer: an exponent or p change starts from the previous best", "[anneal]") {
+  RegionGraph g = test::randomFeatureGraph(40, 30, 120, 3, 21);  // so p_ij matters
+  EnergyParams p;
+  p.weights = {1, 0, 1, 1, 0};
+  Annealer a;
+  REQUIRE(a.init(g, p, fastOptions(5)).isOk());
+  Progress pr = a.run();
+  REQUIRE(pr.done);
+  const Assignment before = a.best();
+  for (auto change : {std::pair<double, double>{0.6, 2}, {0.6, 7}}) {
+    const Assignment held = a.best();
+    const double t = a.progress().temperature;
+    REQUIRE(a.setContrast(change.first, change.second).isOk());
+    CHECK(a.energy().params().exponent == change.first);
+    CHECK(a.energy().params().p == change.second);
+    // Same assignment, now evaluated with the new costs; reheated.
+    CHECK(a.best() == held);
+    const Progress now = a.progress();
+    CHECK(now.temperature == Approx(t + a.options().reheat).epsilon(1e-9));
+    CHECK_FALSE(now.done);
+    CHECK(now.best.total == Approx(a.energy().fromScratch(held).total).margin(1e-12));
+    // Against random pictures under the same new costs.
+    Pcg32 rng(5);
+    double randomMin = 1e9;
+    for (int k = 0; k < 20; ++k) {
+      Assignment r(size_t(g.numRegions));
+      for (auto& v : r) v = uint8_t(rng.coin() ? 1 : 0);
+      randomMin = std::min(randomMin, a.energy().fromScratch(r).total);
+    }
+    CHECK(now.best.total < randomMin);
+    CHECK(a.energy().fromScratch(a.current()).total < randomMin);
+    // It re-anneals from there and never ends worse than what it kept.
+    pr = a.run();
+    CHECK(pr.done);
+    CHECK(pr.best.total <= now.best.total + 1e-12);
+  }
+  CHECK(before.size() == size_t(g.numRegions));
+  // Out of range: refused, nothing changes.
+  CHECK_FALSE(a.setContrast(0, 2).isOk());
+  CHECK_FALSE(a.setContrast(0.2, 0.5).isOk());
+  CHECK(a.energy().params().exponent == 0.6);
+  CHECK(a.energy().params().p == 7);
+}

@@ -197,8 +197,8 @@ TEST_CASE("session: every live parameter reaches the running optimiser, restart 
     }
     runToEnd(s);
   }
-  CHECK(live >= 12);
-  CHECK(restart >= 5);
+  CHECK(live >= 14);    // with the exponent and p (issue 17: they keep the picture)
+  CHECK(restart >= 3);  // seed, algorithm, initial temperature
 }
 
 TEST_CASE("session: segment, picture and load parameters leave the optimiser alone",
@@ -280,4 +280,31 @@ TEST_CASE("session: given labels replace the segmenter and are relabelled 4-conn
   CHECK(s.useLabels(l).message() == "negative label id");
   s.clearLabels();
   CHECK(s.segmenterName() == "slic");
+}
+
+// Issue 17, item 3: fixes reapplied after a segmentation are part of the
+// problem from the start, so they add no reheat: the run starts at T0 however
+// many fixes there are (a live fix during a run does reheat, section 6).
+TEST_CASE("session: fixes reapplied after a re-segmentation add no heat", "[session][fixes]") {
+  for (int count : {0, 1, 6}) {
+    INFO(count << " fixes");
+    Session s = loaded();
+    REQUIRE(s.segment().isOk());
+    const double t0 = s.params().get("initial-temperature");
+    CHECK(s.progress().temperature == Approx(t0));
+    for (int k = 0; k < count; ++k)
+      REQUIRE(s.fixAt(5 + 9 * k, 7 + 5 * k, k % 2 ? FixValue::White : FixValue::Black).isOk());
+    REQUIRE(s.fixes().size() == size_t(count));
+    runToEnd(s);
+    // A segmenter change re-segments: the fixes come back and the run starts at T0.
+    REQUIRE(s.setParam("slic-region-size", 12).isOk());
+    REQUIRE(s.segment().isOk());
+    CHECK(s.fixes().size() == size_t(count));
+    CHECK(s.progress().steps == 0);
+    CHECK(s.progress().temperature == Approx(t0));
+    // A fix made while it runs reheats by the registry's amount, once.
+    const double before = s.progress().temperature;
+    REQUIRE(s.fixAt(40, 30, FixValue::White).isOk());
+    CHECK(s.progress().temperature == Approx(before + s.params().get("reheat")));
+  }
 }

@@ -138,6 +138,10 @@ class Annealer : private AnnealerState {
 
   Status setWeights(const Weights& w);
   Status setTargetArea(double t);
+  // The contrast exponent and p change every edge's cost, but like a weight
+  // they keep the assignment and the bests (re-evaluated on the new costs)
+  // and reheat (section 6), so the picture never drops back to noise.
+  Status setContrast(double exponent, double p);
   // Applies the live fields of `o` (see above) to the running optimisation
   // with one reheat; the other fields are ignored. InvalidArgument (nothing
   // changes) when `o` is out of range.

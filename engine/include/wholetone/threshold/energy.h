@@ -183,6 +183,9 @@ class Energy {
   Status init(const RegionGraph& g, const EnergyParams& params);
   Status setWeights(const Weights& w);
   Status setTargetArea(double t);
+  // New contrast exponent and p_ij: rebuilds C_alike's and C_opp's edge
+  // costs and re-evaluates the current assignment on them (kept as it is).
+  Status setContrast(double exponent, double p);
   const EnergyParams& params() const { return params_; }
   const RegionGraph& graph() const { return *g_; }
 

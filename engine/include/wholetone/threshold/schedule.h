@@ -51,9 +51,9 @@
 //    unaffected; e.g. 70,000 one-pixel regions anneal at most 32 sweeps.
 //    Why 3,000,000 (measured on 12 MP photos of 6,900 and 17,000 regions,
 //    3 seeds): 10,000,000 visits lower the final energy by 0.02%, less than
-//    the spread between seeds (0.06-0.08%), for 3x the annealing time. The bound counts visits, never time, so
-//    results do not depend on machine speed. A reheat starts a fresh bound;
-//    restarts each get their own (start());
+//    the spread between seeds (0.06-0.08%), for 3x the annealing time. The bound counts visits,
+//    never time, so results do not depend on machine speed. A reheat starts a fresh bound; restarts
+//    each get their own (start());
 //  - with w_area > 0, C_area may be linearised while annealing
 //    (AreaMultiplier, below).
 //
