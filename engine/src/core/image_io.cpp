@@ -346,6 +346,29 @@ std::vector<uint8_t> encodePngRGBA(const ImageRGBA8& img) {
 
 namespace {
 
+// A greyscale PNG of the given bit depth from its filtered rows (each row's
+// filter byte, then its bytes), deflated by stb.
+std::vector<uint8_t> greyPng(int width, int height, uint8_t depth,
+                             const std::vector<uint8_t>& raw) {
+  int zlen = 0;
+  unsigned char* z =
+      stbi_zlib_compress(const_cast<unsigned char*>(raw.data()), int(raw.size()), &zlen, 8);
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::vector<uint8_t> ihdr;
+  putBE32(ihdr, uint32_t(width));
+  putBE32(ihdr, uint32_t(height));
+  ihdr.push_back(depth);
+  ihdr.push_back(0);  // greyscale
+  ihdr.push_back(0);  // deflate
+  ihdr.push_back(0);  // adaptive filtering
+  ihdr.push_back(0);  // not interlaced
+  pngChunk(out, "IHDR", ihdr.data(), ihdr.size());
+  pngChunk(out, "IDAT", z, size_t(zlen));
+  pngChunk(out, "IEND", nullptr, 0);
+  STBIW_FREE(z);
+  return out;
+}
+
 // A picture of only black (0) and white (255) as a 1-bit greyscale PNG: an
 // eighth of the data to deflate (a 12 MP black-and-white result took a
 // quarter of a second through stb's 8-bit writer, which also tries five
@@ -360,22 +383,7 @@ std::vector<uint8_t> encodePngBilevel(int width, int height, const std::vector<u
     for (int x = 0; x < width; ++x)
       if (g[x]) row[1 + size_t(x >> 3)] |= uint8_t(0x80u >> (x & 7));
   }
-  int zlen = 0;
-  unsigned char* z = stbi_zlib_compress(raw.data(), int(raw.size()), &zlen, 8);
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  std::vector<uint8_t> ihdr;
-  putBE32(ihdr, uint32_t(width));
-  putBE32(ihdr, uint32_t(height));
-  ihdr.push_back(1);  // bit depth
-  ihdr.push_back(0);  // greyscale
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  pngChunk(out, "IHDR", ihdr.data(), ihdr.size());
-  pngChunk(out, "IDAT", z, size_t(zlen));
-  pngChunk(out, "IEND", nullptr, 0);
-  STBIW_FREE(z);
-  return out;
+  return greyPng(width, height, 1, raw);
 }
 
 }  // namespace
@@ -412,22 +420,7 @@ std::vector<uint8_t> encodePngGray16(int width, int height, const std::vector<ui
       prev = v;
     }
   }
-  int zlen = 0;
-  unsigned char* z = stbi_zlib_compress(raw.data(), int(raw.size()), &zlen, 8);
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  std::vector<uint8_t> ihdr;
-  putBE32(ihdr, uint32_t(width));
-  putBE32(ihdr, uint32_t(height));
-  ihdr.push_back(16);  // bit depth
-  ihdr.push_back(0);   // greyscale
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  pngChunk(out, "IHDR", ihdr.data(), ihdr.size());
-  pngChunk(out, "IDAT", z, size_t(zlen));
-  pngChunk(out, "IEND", nullptr, 0);
-  STBIW_FREE(z);
-  return out;
+  return greyPng(width, height, 16, raw);
 }
 
 }  // namespace wt
