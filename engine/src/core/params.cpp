@@ -266,9 +266,6 @@ const std::vector<ParamSpec> kParams = {
 };
 // clang-format on
 
-// Presets named after the rows of the paper's Figure 9. Parameters of the
-// "energy" and "post" groups that a preset does not name are reset to their
-// defaults, so a preset always means the same picture.
 // See interactiveDefaults() in params.h. 1 MP: on this project's reference
 // machine (2 cores, Chromium) a 1 MP working copy segments and gives its first
 // black-and-white frame within the page's goals (README "Working size").
@@ -276,6 +273,14 @@ const std::vector<std::pair<const char*, double>> kInteractiveDefaults = {
     {"working-pixels", 1e6},
 };
 
+// Presets named after the rows of the paper's Figure 9. Parameters of the
+// "energy" and "post" groups that a preset does not name are reset to their
+// defaults, so a preset always means the same picture. The values are ours:
+// the figure lists only which terms are non-zero (and the target area), not
+// their weights. Every named term gets 1 (the terms are each normalised to
+// [0, 1] and the energy is divided by the weights' sum, so equal weights give
+// each named term the same say); morphology is one OPEN and one CLOSE step,
+// the smallest that shows (README "Presets").
 const std::vector<Preset> kPresets = {
     {"Colour only",
      "Thresholded luminance per region (Figure 5).",
