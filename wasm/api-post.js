@@ -27,13 +27,19 @@ function withProgress(onProgress, run) {
   if (thrown) throw thrown.e;
   return r;
 }
-// abstract(photo, style?, values?, reference?, onProgress?): region-growth
-// abstraction (bindings.cpp); photo: image bytes or {pixels, width, height};
-// onProgress(done, total) is called with the regions grown so far.
-Module['abstract'] = function (photo, style, values, reference, onProgress) {
+// abstract(photo, style?, values?, reference?, onProgress?, onPicture?):
+// region-growth abstraction (bindings.cpp); photo: image bytes or {pixels,
+// width, height}; onProgress(done, total) is called with the regions grown so
+// far; onPicture({stage, of, exact, budget, ms, width, height, pixels}) with
+// each stage's picture of the progressive abstraction ("preview-stages"
+// previews, then the exact one). An exception from onPicture is thrown after
+// the engine returns, as for onProgress.
+Module['abstract'] = function (photo, style, values, reference, onProgress, onPicture) {
   const opt = (v) => (v === undefined ? null : v);
-  return withProgress(onProgress, (cb) =>
-    Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb),
+  return withProgress(onPicture, (pic) =>
+    withProgress(onProgress, (cb) =>
+      Module['abstractRaw'](photo, opt(style), opt(values), opt(reference), cb, pic),
+    ),
   );
 };
 // abstractLane(photo, style, values, lane, lanes, onProgress?): one lane of

@@ -435,6 +435,31 @@ wt::GrowthProgress progressFromJs(const val& fn, const std::string& what) {
   return nullptr;
 }
 
+// A stage picture to JS (progressive abstraction, abstraction.h): {stage
+// (1-based), of, exact, budget, workWidth, workHeight, seeds, pixelsVisited,
+// ms, width, height, pixels}.
+val stageToJs(const wt::StagePicture& p, const wt::ImageRGBA8& img) {
+  val o = imageToJs(img);
+  o.set("stage", p.stage + 1);
+  o.set("of", p.stages);
+  o.set("exact", p.exact);
+  o.set("budget", double(p.budget));
+  o.set("workWidth", p.workWidth);
+  o.set("workHeight", p.workHeight);
+  o.set("seeds", p.seeds);
+  o.set("pixelsVisited", double(p.pixelsVisited));
+  o.set("ms", p.ms);
+  return o;
+}
+
+wt::PictureCallback pictureFromJs(const val& fn, const std::string& what) {
+  if (fn.typeOf().as<std::string>() == "function")
+    return [&fn](const wt::StagePicture& p) { fn(stageToJs(p, *p.image)); };
+  if (!fn.isUndefined() && !fn.isNull())
+    throwJsError(what + ": the picture callback must be a function");
+  return nullptr;
+}
+
 val abstractLaneFree(const val& photo, const val& style, const val& values, const val& lane,
                      const val& lanes, const val& onProgress) {
   return guarded([&] {
@@ -450,14 +475,16 @@ val abstractLaneFree(const val& photo, const val& style, const val& values, cons
 // Runs the abstraction (here, or from lanes grown elsewhere) and returns
 // {width, height, pixels, png, svg, report}.
 val runAbstraction(wt::AbstractSession& a, const val& onProgress,
-                   const val& laneResults = val::undefined()) {
+                   const val& laneResults = val::undefined(),
+                   const val& onPicture = val::undefined()) {
   if (!a.hasImage()) throwJsError("no photo loaded");
   if (a.style() == wt::AbstractStyle::Palette && !a.hasReference())
     throwJsError("the palette style needs a reference image");
   if (laneResults.isUndefined()) {
     // Growth progress to JS (regions grown, of all), from inside the one
     // call: the worker posts it to the page while the call goes on.
-    throwIfError(a.run(progressFromJs(onProgress, "abstract")));
+    // Pictures of the progressive stages, from inside the same call.
+    throwIfError(a.run(progressFromJs(onProgress, "abstract"), pictureFromJs(onPicture, "abstract")));
   } else {
     if (!val::global("Array").call<bool>("isArray", laneResults))
       throwJsError("abstractFromLanes: lanes must be an array of lane results");
@@ -491,11 +518,11 @@ val runAbstraction(wt::AbstractSession& a, const val& onProgress,
 }
 
 val abstractFree(const val& photo, const val& style, const val& values, const val& reference,
-                 const val& onProgress) {
+                 const val& onProgress, const val& onPicture) {
   return guarded([&] {
     wt::AbstractSession a;
     setUpAbstraction(a, photo, style, values, reference);
-    return runAbstraction(a, onProgress);
+    return runAbstraction(a, onProgress, val::undefined(), onPicture);
   });
 }
 
@@ -710,6 +737,27 @@ class SessionJs {
                            const val& onProgress) {
     return abstractOfPhoto(style, values, reference, onProgress, val::undefined());
   }
+  // The growth budget of preview stage `stage` (0-based) of the progressive
+  // abstraction of the current photo with these values (abstraction.h
+  // previewBudget; the first stage's depends on the seeds, placed here).
+  // The worker grows each stage as an abstraction with that budget (in its
+  // lane workers), which gives previewAbstraction's picture.
+  double abstractStageBudget(const val& values, int stage) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      wt::AbstractSession a;
+      setUpAbstraction(a, val::undefined(), val::undefined(), values, val::undefined());
+      const int n = wt::previewStageCount(a.params());
+      if (stage < 0 || stage >= n)
+        throwJsError("preview stage " + std::to_string(stage + 1) + " is not in [1, " +
+                     std::to_string(n) + "] (preview-stages " + std::to_string(n) + ")");
+      const wt::ImageRGBA8& w = s_.working();
+      auto seeds = wt::placeSeeds(wt::toLab(w), wt::seedParamsFrom(a.params()));
+      throwIfError(seeds.status());
+      return double(wt::previewBudget(a.params(), stage, w.width, w.height,
+                                      int(seeds.value().seeds.size())));
+    });
+  }
 
   // ---- fix lists and given labels (threshold/fixes.h, session.h) ----
   // A fix list (JSON text, or the same as a JS value: an array or {fixes})
@@ -845,6 +893,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("exportAbstraction", &SessionJs::exportAbstraction)
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
+      .function("abstractStageBudget", &SessionJs::abstractStageBudget)
       .function("abstractFromLanes", &SessionJs::abstractFromLanes)
       .function("setFixes", &SessionJs::setFixes)
       .function("useLabels", &SessionJs::useLabels)

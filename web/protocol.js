@@ -55,10 +55,17 @@
 //                                                   for the palette style. The worker grows
 //                                                   the regions in lane workers (one per
 //                                                   core; not when values set growth-
-//                                                   threads) or in one blocking call;
-//                                                   the page cancels it by
-//                                                   replacing the worker. The session is
-//                                                   unchanged. report.lanes: lanes used.
+//                                                   threads) or here, one call per stage:
+//                                                   "preview-stages" previews
+//                                                   (abstractPicture events), then the
+//                                                   exact picture (the reply). A newer
+//                                                   abstract request supersedes a running
+//                                                   one at once (its reply: an error with
+//                                                   superseded: true). Cancel replaces the
+//                                                   worker. The session is unchanged.
+//                                                   report.lanes: lanes used;
+//                                                   report.stages: [{stage, of, exact,
+//                                                   budget, ms, seeds, pixelsVisited, lanes}].
 //   setFeatures {values: ArrayBuffer (Int32), width, height}  high-level feature map
 //                                                   (paper section 2; negative = none);
 //                                                   takes effect at the next segment
@@ -115,9 +122,23 @@
 //                                                   decoding warning, or null
 //   abstractProgress {request, done, total}         id 0, during an `abstract` request
 //                                                   (request = its id): regions grown so
-//                                                   far of all, at most every 100 ms
+//                                                   far of all in the current stage, at
+//                                                   most every 100 ms
+//   abstractPicture {request, stage, of, exact: false, budget, ms, width, height,
+//                    pixels, seeds, pixelsVisited, lanes}
+//                                                   id 0: progressive abstraction (issue
+//                                                   16), preview `stage` of `of` (RGBA of
+//                                                   the working size), before the exact
+//                                                   picture (stage `of`), which is the
+//                                                   `abstracted` reply (report.stages:
+//                                                   every stage's record). Events of one
+//                                                   request come in stage order, before
+//                                                   its reply
 //   ok         {}                                   a request that has no other reply
-//   error      {message, fatal}                     the request failed; nothing changed.
+//   error      {message, fatal, superseded?}        the request failed; nothing changed.
+//                                                   superseded: an `abstract` request
+//                                                   replaced by a newer one (which
+//                                                   starts from its first stage at once).
 //                                                   fatal: the engine trapped and the page
 //                                                   must replace the worker (state is kept
 //                                                   by the page and restored)
@@ -158,6 +179,7 @@
       'error',
       'abstracted',
       'abstractProgress',
+      'abstractPicture',
       'features',
       'snapshot',
       'restored',

@@ -68,7 +68,22 @@ Status runAbstract(const Args& args) {
     exportH = s.photoHeight();
   }
 
-  WT_RETURN_IF_ERROR(s.run());
+  // --preview FILE: progressive abstraction (issue 16), the first picture
+  // written as soon as it exists (with the page's 3 preview stages unless
+  // --preview-stages says otherwise); the exact result is unchanged.
+  PictureCallback onPicture = nullptr;
+  Status previewError = Status::ok();
+  if (args.has("preview")) {
+    if (args.get("preview").empty()) return invalidArgument("--preview needs a FILE.png");
+    if (!args.params.explicitValues().count("preview-stages"))
+      WT_RETURN_IF_ERROR(s.setParams({{"preview-stages", 3}}));
+    onPicture = [&](const StagePicture& p) {
+      if (p.stage == 0 && previewError.ok())
+        previewError = writeFileBytes(args.get("preview"), encodePngRGBA(*p.image));
+    };
+  }
+  WT_RETURN_IF_ERROR(s.run(nullptr, onPicture));
+  WT_RETURN_IF_ERROR(previewError);
 
   clock.restart();
   if (exporting) {
@@ -104,7 +119,7 @@ Status runAbstract(const Args& args) {
 CommandRegistration abstractCmd(
     {"abstract",
      "abstract IMAGE -o OUT.png [--style modal|rdp|fourier|bw|palette] [--palette-from REF "
-     "--k N] [--svg OUT.svg] [--export-size WxH] [--regions-overlay O.png] [--json]",
+     "--k N] [--svg OUT.svg] [--export-size WxH] [--regions-overlay O.png] [--preview P.png] [--json]",
      "Abstract a photo with overlapping region growth (GI 2020).",
      {{"o", true, "output PNG"},
       {"palette-from", true, "reference image whose k-means palette recolours the regions"},
@@ -114,7 +129,10 @@ CommandRegistration abstractCmd(
        "WxH or W: write -o and --svg at this size, drawn from vectors (--antialias, --alphamax, "
        "--opttolerance, --physical-width)"},
       {"regions-overlay", true, "write the photo with region boundaries (white) and seeds (red)"},
-      {"json", false, "print seeds, region counts, pixels visited and timings as JSON"}},
+      {"preview", true,
+       "progressive: write the first (cheapest) picture to this PNG as soon as it exists "
+       "(--preview-stages, default 3 with this flag)"},
+      {"json", false, "print seeds, region counts, pixels visited, timings and stages as JSON"}},
      {"limits", "working", "regiongrowth", "threads", "trace"},
      runAbstract});
 

@@ -28,8 +28,9 @@ export function initAbstractMode(app) {
   let resultPhoto = null; // the photo it belongs to
   let photo = null; // the current photo {key, width, height, pixels}; key: main's state.photo
   let reference = null; // {name, bytes} used by the palette style
-  let running = null; // {id, started, timer} while a run is in the worker
-  let again = false; // a change arrived during a run: run once more after it
+  let running = null; // {id, started, timer, request} while a run is in the worker
+  let again = false; // a change arrived while restoring: run once more after it
+  let preview = null; // the latest preview picture of the running abstraction
   let restoring = false; // after Cancel, until the new worker has the photo again
   let debounce = null;
   let resumeOptimiser = false;
@@ -81,10 +82,14 @@ export function initAbstractMode(app) {
   // ---- runs -------------------------------------------------------------------
   async function run(change) {
     if (!active || !photo) return;
-    if (running || restoring) {
+    if (restoring) {
       again = true;
       return;
     }
+    // A change during a run restarts from the first stage at once: the worker
+    // supersedes the running request (its reply is an error marked
+    // `superseded`, ignored below) and stops its lane workers.
+    if (running) clearInterval(running.timer);
     if (style() === 'palette' && !reference) {
       setState('needs-reference');
       status('The palette style needs a reference image: choose one below.');
@@ -94,7 +99,9 @@ export function initAbstractMode(app) {
     const started = performance.now();
     const runPhoto = photo;
     const label = `${photo.width}×${photo.height}, ${style()}`;
-    running = { id, started, grown: null, timer: setInterval(() => showRunning(label), 500) };
+    running = { id, started, grown: null, request: null, timer: setInterval(() => showRunning(label), 500) };
+    preview = null;
+    showStage(hasResult() ? 'the previous result (new pictures follow)' : null);
     delete document.body.dataset.abstractProgress;
     setState('running');
     status(`Abstracting ${label}…`);
@@ -107,11 +114,16 @@ export function initAbstractMode(app) {
         fields.reference = reference.bytes.slice(0);
         transfer.push(fields.reference);
       }
-      const r = await app.call('abstract', fields, transfer);
-      if (running?.id !== id) return; // cancelled meanwhile
+      const call = app.call('abstract', fields, transfer);
+      running.request = call.requestId;
+      const r = await call;
+      if (running?.id !== id) return; // cancelled or superseded meanwhile
       result = r;
       resultPhoto = runPhoto.key;
+      preview = null;
       showResult();
+      const stages = r.report.stages || [];
+      showStage(stages.length ? `exact (stage ${stages.length} of ${stages.length})` : 'exact');
       app.clearError();
       if (r.warning) app.showNotice(`Region abstraction: ${r.warning}`);
       const rep = r.report;
@@ -126,7 +138,7 @@ export function initAbstractMode(app) {
       document.body.dataset.abstractRuns = String(Number(document.body.dataset.abstractRuns || 0) + 1);
       saveState();
     } catch (err) {
-      if (running?.id !== id) return;
+      if (running?.id !== id || err.superseded) return;
       if (err.cancelled) {
         cancelled();
         return;
@@ -156,6 +168,7 @@ export function initAbstractMode(app) {
     const secs = (performance.now() - running.started) / 1000;
     const g = running.grown;
     let text = `Abstracting ${label}… ${secs.toFixed(0)} s`;
+    if (preview) text += ` (refining to stage ${preview.stage + 1} of ${preview.of})`;
     if (g && g.total > 0) {
       const pct = Math.floor((100 * g.done) / g.total);
       text += `: ${pct} % of the regions grown (${g.done.toLocaleString('en')} of ${g.total.toLocaleString('en')})`;
@@ -170,10 +183,30 @@ export function initAbstractMode(app) {
     }
     status(text);
   }
+  // Progressive abstraction (issue 16): each preview replaces the picture
+  // shown, labelled "preview k of n", until the exact one arrives.
+  document.addEventListener('wholetone:abstract-picture', (e) => {
+    const d = e.detail;
+    if (!running || d.request !== running.request || !active) return;
+    preview = d;
+    running.grown = null; // the next stage's progress starts now
+    running.stageStarted = performance.now();
+    app.resultOverride = { view: 'result', width: d.width, height: d.height, pixels: d.pixels };
+    if (app.state.view === 'result') app.drawFrame(app.resultOverride);
+    showStage(`preview ${d.stage} of ${d.of}`);
+    document.body.dataset.abstractPreviews = String(Number(document.body.dataset.abstractPreviews || 0) + 1);
+  });
+  function showStage(text) {
+    const el = $('abstract-stage');
+    el.textContent = text ? `Showing: ${text}` : '';
+    el.hidden = !text;
+    if (text) document.body.dataset.abstractStage = text.split(' (')[0];
+    else delete document.body.dataset.abstractStage;
+  }
   document.addEventListener('wholetone:abstract-progress', (e) => {
-    if (!running) return;
+    if (!running || (e.detail.request !== undefined && e.detail.request !== running.request)) return;
     const { done, total } = e.detail;
-    running.grown = { done, total, secs: (performance.now() - running.started) / 1000 };
+    running.grown = { done, total, secs: (performance.now() - (running.stageStarted || running.started)) / 1000 };
   });
   function finish() {
     clearInterval(running.timer);
@@ -206,7 +239,8 @@ export function initAbstractMode(app) {
 
   // ---- showing and exporting -------------------------------------------------
   function showResult() {
-    const r = hasResult() ? result : photo; // the photo until there is a result
+    // The running abstraction's latest preview, else the result, else the photo.
+    const r = running && preview ? preview : hasResult() ? result : photo;
     app.resultOverride =
       active && r ? { view: 'result', width: r.width, height: r.height, pixels: r.pixels } : null;
     if (app.resultOverride && app.state.view === 'result') app.drawFrame(app.resultOverride);

@@ -112,6 +112,8 @@ const engine = createEngineClient({
   onFrame: drawFrame,
   onAbstractProgress: (msg) =>
     document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
+  onAbstractPicture: (msg) =>
+    document.dispatchEvent(new CustomEvent('wholetone:abstract-picture', { detail: msg })),
   onError: (err) => showError(`The optimiser stopped: ${err.message}`),
   onCrash: (err) => {
     if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);

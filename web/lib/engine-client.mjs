@@ -18,6 +18,8 @@
 //     onProgress(p),      // the optimiser's progress (protocol `progress`)
 //     onFrame(frame),     // a picture the optimiser pushed (`frame`, id 0)
 //     onAbstractProgress(e),  // {request, done, total} while `abstract` runs
+//     onAbstractPicture(e),   // {request, stage, of, exact, budget, ms, width,
+//                             // height, pixels} a preview of a running `abstract`
 //     onError(err),       // the optimiser stopped on an error (id 0, not fatal);
 //                         // the engine stays usable
 //     onCrash(err),       // the engine died by itself (not after terminate())
@@ -27,6 +29,8 @@
 //                         // cannot start
 //   client.call(type, fields, transfer)  // a request; resolves with its reply,
 //                         // rejects with an Error carrying the engine's message
+//                         // (superseded: true for an abstraction a newer one
+//                         // replaced); promise.requestId is the request's id
 //   client.cancel()       // terminates the worker now (pending calls reject with
 //                         // a CancelledError) and starts a new one
 //   client.terminate(message)  // finished for good; pending and later calls reject
@@ -146,6 +150,7 @@ export function createEngineClient(options = {}) {
       if (msg.type === 'progress') return notify('onProgress', msg);
       if (msg.type === 'frame') return notify('onFrame', msg);
       if (msg.type === 'abstractProgress') return notify('onAbstractProgress', msg);
+      if (msg.type === 'abstractPicture') return notify('onAbstractPicture', msg);
       if (msg.type === 'error') {
         // Before `ready`: the engine could not load. After: the optimiser
         // stopped on an error and the engine stays usable.
@@ -157,7 +162,8 @@ export function createEngineClient(options = {}) {
     const p = pending.get(msg.id);
     if (!p) return;
     pending.delete(msg.id);
-    if (msg.type === 'error') p.reject(new Error(msg.message));
+    if (msg.type === 'error')
+      p.reject(Object.assign(new Error(msg.message), msg.superseded ? { superseded: true } : {}));
     else p.resolve(msg);
   }
 
@@ -170,7 +176,7 @@ export function createEngineClient(options = {}) {
     } catch (err) {
       return Promise.reject(err);
     }
-    return new Promise((resolve, reject) => {
+    const promise = new Promise((resolve, reject) => {
       pending.set(request.id, { type, resolve, reject });
       try {
         worker.postMessage(request, transfer || []);
@@ -180,6 +186,10 @@ export function createEngineClient(options = {}) {
         reject(err);
       }
     });
+    // The request's id, which the events it causes name (`request`, e.g. an
+    // abstraction's pictures and progress).
+    promise.requestId = request.id;
+    return promise;
   }
 
   function cancel() {

@@ -201,10 +201,17 @@
         view = msg.view;
         sendFrame(msg.id);
       },
-      // Region-growth abstraction of the current photo (GI 2020); one
-      // uninterruptible wasm call, the optimiser's state is untouched. While
-      // it runs, `abstractProgress` events (id 0, request = this id) report
-      // the regions grown, at most every 100 ms and once at the end.
+      // Region-growth abstraction of the current photo (GI 2020), progressive
+      // (issue 16; abstract/abstraction.h): "preview-stages" previews (growth
+      // budgets from abstractStageBudget), each an `abstractPicture` event (id
+      // 0, request = this id), then the exact run, the `abstracted` reply.
+      // Each stage grows in the lane workers when there are any (this worker
+      // stays free), else here in one wasm call per stage, with a yield between
+      // stages. A newer `abstract` request supersedes this one at once: its
+      // lane workers are stopped, it is answered with an error marked
+      // `superseded`, and the new one starts from its first stage. While a
+      // stage grows, `abstractProgress` events report its regions grown, at
+      // most every 100 ms and once at the end. The optimiser's state is untouched.
       abstract(msg) {
         if (!Protocol.abstractStyles.includes(msg.style))
           throw new Error(`style must be one of ${Protocol.abstractStyles.join('|')}, not '${msg.style}'`);
@@ -215,41 +222,17 @@
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
           throw new Error("abstract: reference must be the image file's bytes (ArrayBuffer)");
-        const values = msg.values || {};
+        // The interactive default of the stages (params.h interactiveDefaults),
+        // as the page shows it, unless the request says otherwise.
+        const values = Object.assign({ 'preview-stages': interactive.get('preview-stages') || 0 }, msg.values || {});
         const reference = msg.reference != null ? new Uint8Array(msg.reference) : null;
-        let lastSent = -Infinity;
-        const progress = (done, total) => {
-          const t = now();
-          if (done < total && t - lastSent < 100) return;
-          lastSent = t;
-          send('abstractProgress', 0, { request: msg.id, done, total });
-        };
-        const reply = (r, lanes) => {
-          r.report.lanes = lanes;
-          send(
-            'abstracted',
-            msg.id,
-            {
-              width: r.width,
-              height: r.height,
-              pixels: r.pixels.buffer,
-              png: r.png.buffer,
-              svg: r.svg,
-              report: r.report,
-              warning: r.warning,
-            },
-            [r.pixels.buffer, r.png.buffer],
-          );
-        };
-        const lanes = laneCount(values);
-        if (lanes <= 1) {
-          reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
-          return;
-        }
-        // The same result from `lanes` lane workers (abstract/lanes.h
-        // growAbstractionLane / abstractImageFromLanes); the reply comes later.
-        // Fail fast: the lanes check the values before growing; the reference
-        // is only read at the end, so it is checked here.
+        // Fail fast, before superseding anything: every value and the stage
+        // count are checked by asking for the first budget; the reference is
+        // only read at the end of a stage, so it is checked here.
+        const previews = Math.round(Number(values['preview-stages']));
+        const budgets = [];
+        if (previews > 0 || !Number.isFinite(previews)) budgets.push(session.abstractStageBudget(values, 0));
+        else session.abstractStageBudget(Object.assign({}, values, { 'preview-stages': 1 }), 0);
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
           try {
@@ -258,50 +241,85 @@
             throw new Error(`reference image: ${e.message}`);
           }
         }
-        const gen = photoGen;
-        const photo = session.render('original');
-        const done = new Array(lanes).fill(0),
-          total = new Array(lanes).fill(0);
-        Promise.all(
-          Array.from({ length: lanes }, (_, lane) =>
-            env.lanes.run(
-              {
-                pixels: photo.buffer.slice(0),
-                width: session.workingWidth(),
-                height: session.workingHeight(),
-                style: msg.style,
-                values,
-                lane,
-                lanes,
-              },
-              (d, t) => {
-                done[lane] = d;
-                total[lane] = t;
-                const sum = (a) => a.reduce((x, y) => x + y, 0);
-                if (total.every((t) => t > 0)) progress(sum(done), sum(total));
-              },
-            ),
-          ),
-        )
-          .then((results) => {
-            if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
-            reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
-          })
-          .catch((e) => {
-            try {
-              // Lane workers that cannot start or that crashed: the same result in
-              // this worker, and one lane from now on.
-              if (e && e.laneWorkerFailed && gen === photoGen) {
-                lanesBroken = true;
-                reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
-                return;
-              }
-            } catch (e2) {
-              e = e2;
+        if (abstractRun) supersede(abstractRun);
+        const run = (abstractRun = { id: msg.id, cancelled: false, gen: photoGen });
+        const stages = previews + 1;
+        const records = [];
+        let lastSent = -Infinity;
+        const progress = (done, total) => {
+          if (run.cancelled) return;
+          const t = now();
+          if (done < total && t - lastSent < 100) return;
+          lastSent = t;
+          send('abstractProgress', 0, { request: msg.id, done, total });
+        };
+        const fail = (e) => {
+          if (run.cancelled) return;
+          if (abstractRun === run) abstractRun = null;
+          const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
+        };
+        const stage = (k) => {
+          if (run.cancelled) return;
+          const exact = k === previews;
+          let budget = Number(values['growth-budget'] || 0);
+          if (!exact) budget = budgets[k] !== undefined ? budgets[k] : session.abstractStageBudget(values, k);
+          // A stage is an abstraction with its budget and no previews of its own.
+          const stageValues = Object.assign({}, values, { 'preview-stages': 0 });
+          if (!exact) stageValues['growth-budget'] = budget;
+          const t0 = now();
+          const done = (r, lanes) => {
+            if (run.cancelled) return;
+            const rec = {
+              stage: k + 1,
+              of: stages,
+              exact,
+              budget,
+              workWidth: r.width,
+              workHeight: r.height,
+              seeds: r.report.seeds.count,
+              pixelsVisited: r.report.pixelsVisited,
+              ms: now() - t0,
+              lanes,
+            };
+            records.push(rec);
+            if (!exact) {
+              send(
+                'abstractPicture',
+                0,
+                Object.assign({ request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer }, rec),
+                [r.pixels.buffer],
+              );
+              schedule(() => {
+                try {
+                  stage(k + 1);
+                } catch (e) {
+                  fail(e);
+                }
+              });
+              return;
             }
-            const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
-            send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
-          });
+            abstractRun = null;
+            r.report.lanes = lanes;
+            r.report.stages = records;
+            send(
+              'abstracted',
+              msg.id,
+              {
+                width: r.width,
+                height: r.height,
+                pixels: r.pixels.buffer,
+                png: r.png.buffer,
+                svg: r.svg,
+                report: r.report,
+                warning: r.warning,
+              },
+              [r.pixels.buffer, r.png.buffer],
+            );
+          };
+          growStage(run, msg.style, stageValues, reference, progress, done, fail);
+        };
+        stage(0);
       },
       export(msg) {
         if (msg.format === 'png') {
@@ -391,6 +409,81 @@
         if (!exact) start();
       },
     };
+    // The abstraction running (abstract requests): {id, cancelled, gen}.
+    let abstractRun = null;
+    const interactive = new Map(
+      Module.paramSpecs()
+        .params.filter((p) => p.interactiveDefault !== undefined)
+        .map((p) => [p.name, p.interactiveDefault]),
+    );
+    function supersede(run) {
+      run.cancelled = true;
+      abstractRun = null;
+      // Lane workers busy with it cannot be interrupted: they are stopped
+      // (and started again on the next use).
+      if (env && env.lanes && env.lanes.cancel) env.lanes.cancel();
+      send('error', run.id, { message: 'superseded by a newer abstract request', superseded: true });
+    }
+    // One stage's growth: in the lane workers (the same result as one lane,
+    // abstract/lanes.h) or here; done(result, lanes) or fail(error).
+    function growStage(run, style, values, reference, progress, done, fail) {
+      const lanes = laneCount(values);
+      if (lanes <= 1) {
+        schedule(() => {
+          if (run.cancelled) return;
+          try {
+            done(session.abstractWithProgress(style, values, reference, progress), 1);
+          } catch (e) {
+            fail(e);
+          }
+        });
+        return;
+      }
+      const photo = session.render('original');
+      const doneL = new Array(lanes).fill(0),
+        total = new Array(lanes).fill(0);
+      Promise.all(
+        Array.from({ length: lanes }, (_, lane) =>
+          env.lanes.run(
+            {
+              pixels: photo.buffer.slice(0),
+              width: session.workingWidth(),
+              height: session.workingHeight(),
+              style,
+              values,
+              lane,
+              lanes,
+            },
+            (d, t) => {
+              doneL[lane] = d;
+              total[lane] = t;
+              const sum = (a) => a.reduce((x, y) => x + y, 0);
+              if (total.every((t) => t > 0)) progress(sum(doneL), sum(total));
+            },
+          ),
+        ),
+      )
+        .then((results) => {
+          if (run.cancelled) return;
+          if (run.gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
+          done(session.abstractFromLanes(style, values, reference, results), lanes);
+        })
+        .catch((e) => {
+          if (run.cancelled) return;
+          try {
+            // Lane workers that cannot start or that crashed: the same stage in
+            // this worker, and one lane from now on (the picture on screen stays).
+            if (e && e.laneWorkerFailed && run.gen === photoGen) {
+              lanesBroken = true;
+              done(session.abstractWithProgress(style, values, reference, progress), 1);
+              return;
+            }
+          } catch (e2) {
+            e = e2;
+          }
+          fail(e);
+        });
+    }
     // Lanes for an abstraction: one per lane worker, none when growth-threads
     // is given, and fewer for big photos (each lane holds its own copy: about
     // 60 bytes per pixel, at most 8 M pixel-lanes in all).
@@ -483,8 +576,20 @@
     const laneWorkers = [];
     let laneSeq = 0;
     const laneFailure = (message) => Object.assign(new Error(message), { laneWorkerFailed: true });
+    const pending = new Map(); // lane -> reject of the request it runs
     return {
       count,
+      // Stops every lane worker that is growing (a superseded abstraction);
+      // their requests reject with `superseded`, and the next run starts new ones.
+      cancel() {
+        for (const [lane, reject] of pending) {
+          const w = laneWorkers[lane];
+          if (w) w.terminate();
+          laneWorkers[lane] = undefined;
+          reject(Object.assign(new Error('superseded'), { superseded: true }));
+        }
+        pending.clear();
+      },
       run(request, onProgress) {
         const id = ++laneSeq;
         let w;
@@ -498,7 +603,14 @@
           w.terminate();
           if (laneWorkers[request.lane] === w) laneWorkers[request.lane] = undefined;
         };
-        return new Promise((resolve, reject) => {
+        return new Promise((resolve0, reject0) => {
+          const settle = (f) => (v) => {
+            if (pending.get(request.lane) === reject0) pending.delete(request.lane);
+            f(v);
+          };
+          const resolve = settle(resolve0),
+            reject = settle(reject0);
+          pending.set(request.lane, reject0);
           const onMessage = (e) => {
             const m = e.data;
             if (!m || m.id !== id) return;

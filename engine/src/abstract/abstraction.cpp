@@ -241,6 +241,63 @@ Result<Abstraction> abstractImage(const ImageRGBA8& photo, const ParamSet& param
   return abstractWith(photo, params, style, palette, progress, nullptr);
 }
 
+int previewStageCount(const ParamSet& params) {
+  return std::max(0, std::min(kMaxPreviewStages, params.getInt("preview-stages")));
+}
+
+int64_t previewBudget(const ParamSet& params, int stage, int width, int height, int seeds) {
+  // Stage 1 aims at a fixed amount of work (kFirstPreviewVisits pixels
+  // visited over all regions, about 0.1 s natively), so the first picture
+  // comes as fast at 1024x680 as at 481x321; the next stages at 1/32 and
+  // 1/8 of the pixels per region, i.e. about 3 % and 12 % of the work of the
+  // exact run, which on photos grows most regions over most of the image.
+  const int64_t N = int64_t(width) * int64_t(height);
+  const int64_t first = std::max<int64_t>(64, kFirstPreviewVisits / std::max(1, seeds));
+  int64_t b = first;
+  // Each stage at least 4x the one before (few seeds give a large first budget).
+  if (stage >= 1) b = std::max(4 * b, N / 32);
+  if (stage >= 2) b = std::max(4 * b, N / 8);
+  const int64_t user = int64_t(params.get("growth-budget"));
+  return user > 0 ? std::min(b, user) : b;
+}
+
+Result<ImageRGBA8> previewAbstraction(const ImageRGBA8& photo, const ParamSet& params,
+                                      const AbstractStyle* styleOverride,
+                                      const PaletteResult* palette, int stage,
+                                      StagePicture* record) {
+  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
+    return invalidArgument("abstract: image has no pixels");
+  const int n = previewStageCount(params);
+  if (stage < 0 || stage >= n)
+    return invalidArgument("preview stage " + std::to_string(stage + 1) + " is not in [1, " +
+                           std::to_string(n) + "] (preview-stages " + std::to_string(n) + ")");
+  Stopwatch wall;
+  CpuStopwatch cpu;
+  // The seeds decide the first stage's budget: placed once more inside
+  // abstractWith (a few ms; the stage stays one self-contained call).
+  auto seeds = placeSeeds(toLab(photo), seedParamsFrom(params));
+  if (!seeds) return seeds.status();
+  const int64_t budget =
+      previewBudget(params, stage, photo.width, photo.height, int(seeds.value().seeds.size()));
+  ParamSet p = params;
+  WT_RETURN_IF_ERROR(p.set("growth-budget", double(budget)));
+  auto a = abstractWith(photo, p, styleOverride, palette, nullptr, nullptr);
+  if (!a) return a.status();
+  if (record) {
+    record->stage = stage;
+    record->stages = n + 1;
+    record->exact = false;
+    record->budget = budget;
+    record->workWidth = photo.width;
+    record->workHeight = photo.height;
+    record->seeds = int(a.value().seeds.seeds.size());
+    record->pixelsVisited = a.value().regions.visited;
+    record->ms = wall.ms();
+    record->cpuMs = cpu.ms();
+  }
+  return std::move(a.value().image);
+}
+
 Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& params, int lane,
                                       int lanes, const GrowthProgress& progress,
                                       const AbstractStyle* styleOverride) {

@@ -81,6 +81,21 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   w.key("scratchBytes").value(a.scratchBytes);
   if (opt.peakBytes >= 0) w.key("peakBytes").value(opt.peakBytes);
   w.endObject();
+  // Progressive abstraction (issue 16): every stage of the run, previews
+  // first, with its time and closeness to the exact picture.
+  w.key("stages").beginArray();
+  for (const auto& r : s.stages()) {
+    const StagePicture& st = r.stage;
+    w.beginObject();
+    w.key("stage").value(st.stage + 1).key("of").value(st.stages);
+    w.key("exact").value(st.exact).key("budget").value(st.budget);
+    w.key("workWidth").value(st.workWidth).key("workHeight").value(st.workHeight);
+    w.key("seeds").value(st.seeds).key("pixelsVisited").value(st.pixelsVisited);
+    w.key("ms").value(st.ms).key("cpuMs").value(st.cpuMs);
+    w.key("equalPixels").value(r.equalShare).key("psnr").value(r.psnr);
+    w.endObject();
+  }
+  w.endArray();
   w.key("timings").beginObject();
   for (const auto& t : opt.timingsBefore) w.key(t.first).value(t.second);
   if (style == AbstractStyle::Palette) w.key("palette").value(s.paletteMs());

@@ -2,6 +2,7 @@
 #include "wholetone/abstract/session.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
@@ -147,10 +148,99 @@ Status AbstractSession::runWith(const GrowthProgress& progress, std::vector<Grow
                 s, ms);
 }
 
-Status AbstractSession::run(const GrowthProgress& progress) { return runWith(progress, nullptr); }
+namespace {
+
+// Closeness of a picture to the exact one: the share of pixels of equal RGB
+// and the PSNR over the three channels (infinite when equal).
+void closeness(const ImageRGBA8& a, const ImageRGBA8& exact, double& equalShare, double& psnr) {
+  const size_t n = exact.size();
+  if (a.width != exact.width || a.height != exact.height || n == 0) {
+    equalShare = 0;
+    psnr = 0;
+    return;
+  }
+  size_t equal = 0;
+  double se = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const uint8_t* p = &a.pixels[4 * i];
+    const uint8_t* q = &exact.pixels[4 * i];
+    const int d0 = p[0] - q[0], d1 = p[1] - q[1], d2 = p[2] - q[2];
+    equal += (d0 | d1 | d2) == 0;
+    se += double(d0 * d0 + d1 * d1 + d2 * d2);
+  }
+  equalShare = double(equal) / double(n);
+  const double mse = se / (3.0 * double(n));
+  psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : HUGE_VAL;
+}
+
+}  // namespace
+
+Result<ImageRGBA8> AbstractSession::preview(int stage, StagePicture* record) const {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  double ms = 0;
+  auto palette = paletteForRun(ms);
+  if (!palette) return palette.status();
+  const AbstractStyle s = style();
+  return previewAbstraction(photo_, params_, &s, &palette.value(), stage, record);
+}
+
+Status AbstractSession::run(const GrowthProgress& progress, const PictureCallback& onPicture) {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  const int n = previewStageCount(params_);
+  std::vector<StageRecord> records;
+  std::vector<ImageRGBA8> pictures;
+  for (int i = 0; i < n; ++i) {
+    StageRecord rec;
+    auto img = preview(i, &rec.stage);
+    if (!img) return img.status();
+    pictures.push_back(img.take());
+    if (onPicture) {
+      rec.stage.image = &pictures.back();
+      onPicture(rec.stage);
+      rec.stage.image = nullptr;
+    }
+    records.push_back(rec);
+  }
+  Stopwatch wall;
+  CpuStopwatch cpu;
+  WT_RETURN_IF_ERROR(runWith(progress, nullptr));
+  StageRecord last;
+  last.stage.stage = n;
+  last.stage.stages = n + 1;
+  last.stage.exact = true;
+  last.stage.budget = int64_t(params_.get("growth-budget"));
+  last.stage.workWidth = photo_.width;
+  last.stage.workHeight = photo_.height;
+  last.stage.seeds = result_.seeds.seeds.size() > 0 ? int(result_.seeds.seeds.size()) : 0;
+  last.stage.pixelsVisited = result_.regions.visited;
+  last.stage.ms = wall.ms();
+  last.stage.cpuMs = cpu.ms();
+  last.psnr = HUGE_VAL;
+  for (size_t i = 0; i < records.size(); ++i)
+    closeness(pictures[i], result_.image, records[i].equalShare, records[i].psnr);
+  records.push_back(last);
+  stages_ = std::move(records);
+  if (onPicture) {
+    StagePicture p = last.stage;
+    p.image = &result_.image;
+    onPicture(p);
+  }
+  return Status::ok();
+}
 
 Status AbstractSession::runFromLanes(std::vector<GrownLane>& lanes) {
-  return runWith(nullptr, &lanes);
+  WT_RETURN_IF_ERROR(runWith(nullptr, &lanes));
+  StageRecord last;
+  last.stage.stage = 0;
+  last.stage.stages = 1;
+  last.stage.workWidth = photo_.width;
+  last.stage.workHeight = photo_.height;
+  last.stage.seeds = int(result_.seeds.seeds.size());
+  last.stage.pixelsVisited = result_.regions.visited;
+  last.stage.ms = result_.timings.total;
+  last.psnr = HUGE_VAL;
+  stages_ = {last};
+  return Status::ok();
 }
 
 Result<GrownLane> AbstractSession::growLane(int lane, int lanes,

@@ -125,6 +125,11 @@ const std::vector<ParamSpec> kParams = {
    "All three give the paper's result. fast: regions that provably own no pixel stop early (their sizes become lower bounds; the rdp and fourier styles, which draw every region, always grow them fully); full: every region grown to completion; reference: the straightforward implementation, for checking.",
    "regiongrowth", "fast,full,reference",
    ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
+  {"preview-stages", T::Int, 0, 0, 3, 1, "Preview stages",
+   "Progressive abstraction (issue 16): this many quick pictures before the exact one, each "
+   "with a growth budget (the first about 1.5 M pixel visits in all, then W*H/32 and W*H/8 "
+   "pixels per region); the exact picture is the same for every value.", "regiongrowth", "",
+   ParamApply::Abstraction, "", "modal,rdp,fourier,bw,palette"},
   {"rdp-epsilon", T::Float, 4, 0, 100, 0.1, "RDP epsilon",
    "Ramer-Douglas-Peucker tolerance in pixels for the rdp style (paper: 4).", "regiongrowth", "",
    ParamApply::Abstraction, "", "rdp"},
@@ -274,6 +279,9 @@ const std::vector<ParamSpec> kParams = {
 // black-and-white frame within the page's goals (README "Working size").
 const std::vector<std::pair<const char*, double>> kInteractiveDefaults = {
     {"working-pixels", 1e6},
+    // The page, the element and the API show pictures while a region
+    // abstraction works (abstract/abstraction.h, progressive abstraction).
+    {"preview-stages", 3},
 };
 
 const std::vector<Preset> kPresets = {

@@ -37,6 +37,7 @@
 // fixed seed for k-means++.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "wholetone/abstract/lanes.h"
@@ -94,6 +95,52 @@ Result<GrownLane> growAbstractionLane(const ImageRGBA8& photo, const ParamSet& p
 Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamSet& params,
                                            const AbstractStyle* style, const PaletteResult* palette,
                                            std::vector<GrownLane>& lanes);
+
+// ---- Progressive abstraction (issue 16) ----------------------------------------
+// The exact result of section 3 floods (growth.h "Cost"): the work is pixels x
+// average overlap, and on photos most regions cover most of the image, so an
+// exact run takes seconds to minutes. A preview stage is the same pipeline
+// (3.1 seeds, 3.2 growth, 3.3 ownership and flattening, the section 4 style)
+// with a growth budget B (growth.h: every region stops after its B cheapest
+// pixels; a stopped region counts as larger than every complete one), so it
+// costs at most seeds x B visits. A region that completes under B is exact,
+// and so is the ownership of the pixels whose smallest region it is; only
+// the pixels covered by stopped regions alone are guesses (the lowest id).
+// Stage budgets (previewBudget): stage 1 kFirstPreviewVisits / seeds (a
+// fixed amount of work, so the first picture comes as fast for big photos),
+// stage 2 W*H/32, stage 3 W*H/8, each at least 4x the stage before (about 3 % and 12 % of the exact run's
+// work), never above a user's own growth-budget. Chosen from measurements
+// on the dev photos (README "Progressive abstraction": time and closeness
+// to the exact picture per stage); we measured the paper's growth on an
+// area-averaged copy at 1/4 and 1/2 of the sides as well, and it was
+// further from the exact picture than a budget of the same cost.
+// The last stage is the exact run, byte-identical to abstractImage.
+// "preview-stages" (0..3) says how many previews come first.
+constexpr int kMaxPreviewStages = 3;
+constexpr int64_t kFirstPreviewVisits = 1500000;
+
+struct StagePicture {
+  int stage = 0;      // 0-based
+  int stages = 1;     // previews + 1 (the exact run)
+  bool exact = true;  // the last stage: the exact abstraction
+  int64_t budget = 0;  // the stage's growth budget (0: the exact run's own)
+  int workWidth = 0, workHeight = 0;
+  int seeds = 0;
+  int64_t pixelsVisited = 0;
+  double ms = 0, cpuMs = 0;  // the stage's own wall and process CPU time
+  const ImageRGBA8* image = nullptr;  // valid during the callback only
+};
+using PictureCallback = std::function<void(const StagePicture&)>;
+
+// The preview stages for the parameters ("preview-stages", 0..3).
+int previewStageCount(const ParamSet& params);
+// The growth budget of preview stage `stage` (0-based; see above).
+int64_t previewBudget(const ParamSet& params, int stage, int width, int height, int seeds);
+// Preview stage `stage` (0-based, < previewStageCount(params)) of the photo:
+// the picture at the photo's size and the stage's record (image unset).
+Result<ImageRGBA8> previewAbstraction(const ImageRGBA8& photo, const ParamSet& params,
+                                      const AbstractStyle* style, const PaletteResult* palette,
+                                      int stage, StagePicture* record = nullptr);
 
 SeedParams seedParamsFrom(const ParamSet& params);
 GrowthParams growthParamsFrom(const ParamSet& params);

@@ -12,6 +12,10 @@
 //  "shapes" (rdp/fourier), "palette" (palette style: {"requestedK","size",
 //  "distinctColours","colours":["#rrggbb"...]}),
 //  "memory":{"scratchBytes", "peakBytes" (when given)},
+//  "stages":[{"stage" (1-based),"of","exact","budget","workWidth","workHeight",
+//             "seeds","pixelsVisited","ms","cpuMs","equalPixels" (share of
+//             pixels equal to the exact picture),"psnr" (dB against it;
+//             null when equal)}, previews first, the exact run last],
 //  "timings":{(given before), "palette" (palette style), "lab","seeds",
 //             "growth","flatten","style","render","abstract",(given after)}}
 // Hidden regions (growth-mode fast) stopped early: their sizes are lower

@@ -75,7 +75,16 @@ class AbstractSession {
 
   // ---- runs ------------------------------------------------------------------
   // The whole abstraction; `progress` reports regions grown (lanes.h).
-  Status run(const GrowthProgress& progress = nullptr);
+  // Progressive (issue 16; abstraction.h): with "preview-stages" n > 0 the
+  // n preview stages run first, each handed to `onPicture` as soon as it is
+  // drawn, then the exact run (its picture handed over too, exact = true),
+  // which is byte-identical to a run without previews. Every stage's record
+  // is kept in stages() with its closeness to the exact picture.
+  Status run(const GrowthProgress& progress = nullptr, const PictureCallback& onPicture = nullptr);
+  // One preview stage on its own (the page's worker runs them one call
+  // each, so a parameter change between two restarts at once); the result is
+  // untouched.
+  Result<ImageRGBA8> preview(int stage, StagePicture* record = nullptr) const;
   // One lane of the run's region growth, for a worker of its own (the lane's
   // regions traced for the rdp and fourier styles); every lane's result goes
   // to runFromLanes of a session with the same photo and parameters.
@@ -87,6 +96,15 @@ class AbstractSession {
   const Abstraction& result() const { return result_; }
   AbstractStyle resultStyle() const { return resultStyle_; }  // the style the result was drawn in
   double paletteMs() const { return paletteMs_; }
+  // The stages of the last run(): previews, then the exact one (a run from
+  // lanes has only the exact one). equalShare: share of pixels of equal
+  // colour with the exact picture; psnr: dB over RGB against it (infinite
+  // when equal).
+  struct StageRecord {
+    StagePicture stage;  // image unset
+    double equalShare = 1, psnr = 0;
+  };
+  const std::vector<StageRecord>& stages() const { return stages_; }
   // The rendered style as PNG.
   std::vector<uint8_t> png() const;
   // The rdp / fourier shapes as a standalone SVG over the embedded smoothed
@@ -134,6 +152,7 @@ class AbstractSession {
   bool hasResult_ = false;
   AbstractStyle resultStyle_ = AbstractStyle::Modal;
   double paletteMs_ = 0;
+  std::vector<StageRecord> stages_;
 };
 
 }  // namespace wt
