@@ -53,6 +53,7 @@ add_executable(wt_tests
   unit/abstract/test_styles.cpp
   unit/abstract/test_abstraction.cpp
   unit/abstract/test_abstraction_photos.cpp
+  unit/abstract/test_progressive.cpp
   unit/abstract/test_export_styles.cpp
   # vector
   unit/vector/test_trace.cpp

@@ -105,6 +105,7 @@ for (const stage of stages) {
     const out = path.join(tmpDir, `${stage.name}-${path.basename(input.path)}`);
     const times = { native: [], wasm: [] };
     let lastJson = {};
+    const lastByKind = {};
     // nativeOnly inputs (12 MP) skip the wasm CLI: the peers' comparison is native.
     const kinds = input.nativeOnly ? ['native'] : ['native', 'wasm'];
     for (let i = 0; i < reps; ++i) {
@@ -112,6 +113,7 @@ for (const stage of stages) {
         const r = runCli(kind, stage.args(input.path, out, input));
         times[kind].push(stage.timeMs(r.json, r));
         if (kind === 'native') lastJson = r.json;
+        lastByKind[kind] = r.json;
       }
     }
     const row = {
@@ -154,6 +156,8 @@ for (const stage of stages) {
           .join(''),
       );
     });
+    // A stage's own lines (stage.describe(row, {native, wasm} JSON of the last runs)).
+    if (stage.describe) for (const line of stage.describe(row, lastByKind)) console.log(`${''.padEnd(34)}${line}`);
     // A stage's goal (extra.goalMs) beside the measurement.
     if (row.extra && row.extra.goalMs !== undefined)
       console.log(

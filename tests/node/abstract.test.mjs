@@ -460,3 +460,201 @@ test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstrac
   assert.throws(() => M.abstractLane(small, 'modal', { hops: 0 }, 0, 2), /hops/);
   s.delete();
 });
+
+// ---- progressive abstraction (issue 16) -------------------------------------------------
+
+test('abstract: onPicture gets every stage in order, the last the exact picture', () => {
+  const exact = M.abstract(small, 'modal', {});
+  const seen = [];
+  const r = M.abstract(small, 'modal', { 'preview-stages': 3 }, undefined, undefined, (p) => seen.push(p));
+  assert.deepEqual(
+    seen.map((p) => [p.stage, p.of, p.exact]),
+    [
+      [1, 4, false],
+      [2, 4, false],
+      [3, 4, false],
+      [4, 4, true],
+    ],
+  );
+  for (const p of seen) assert.equal(p.pixels.length, 64 * 43 * 4);
+  assert.ok(seen[0].budget < seen[1].budget && seen[1].budget < seen[2].budget, 'each stage more work');
+  assert.deepEqual(seen[3].pixels, exact.pixels, 'the last picture is the exact one');
+  assert.deepEqual(r.pixels, exact.pixels);
+  assert.deepEqual(Buffer.from(r.png), Buffer.from(exact.png), 'byte-identical PNG');
+  assert.equal(r.report.stages.length, 4);
+  assert.equal(r.report.stages[3].equalPixels, 1);
+  assert.throws(
+    () => M.abstract(small, 'modal', { 'preview-stages': 4 }),
+    (e) => e instanceof Error && /preview-stages/.test(e.message) && !e.message.includes('\n'),
+  );
+  assert.throws(
+    () => M.abstract(small, 'modal', { 'preview-stages': 1 }, undefined, undefined, 7),
+    (e) => e instanceof Error && /picture callback must be a function/.test(e.message),
+  );
+});
+
+function manualWorker(extraEnv) {
+  const out = [];
+  const tasks = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => tasks.push(fn),
+    frameMs: 0,
+    ...extraEnv,
+  });
+  let id = 1;
+  const req = (type, fields) => {
+    const n = id++;
+    core.handle(Protocol.request(type, n, fields));
+    return n;
+  };
+  const drain = () => {
+    while (tasks.length) tasks.shift()();
+  };
+  return { out, req, drain, tasks };
+}
+
+test('worker: progressive pictures come in order, then the exact reply; a new request restarts', () => {
+  const { out, req, drain } = manualWorker();
+  req('load', { bytes: new Uint8Array(small).buffer });
+  const exact = M.abstract(small, 'bw', {});
+  let before = out.length;
+  const a = req('abstract', { style: 'bw', values: { 'preview-stages': 3 } });
+  // The first picture is there before the handler returns.
+  assert.ok(out.slice(before).some((m) => m.type === 'abstractPicture' && m.request === a && m.stage === 1));
+  drain();
+  const mine = out.slice(before).filter((m) => m.request === a || m.id === a);
+  const kinds = mine.map((m) => (m.type === 'abstractPicture' ? `p${m.stage}` : m.type === 'abstracted' ? 'x' : m.type));
+  const pics = kinds.filter((k) => k !== 'abstractProgress');
+  assert.deepEqual(pics, ['p1', 'p2', 'p3', 'x'], kinds.join(' '));
+  // Progress of each stage ends before that stage's picture.
+  const last = mine.at(-1);
+  assert.equal(last.type, 'abstracted');
+  assert.deepEqual(new Uint8Array(last.pixels), exact.pixels, 'exact byte for byte');
+  assert.deepEqual(
+    last.report.stages.map((s) => [s.stage, s.of, s.exact]),
+    [
+      [1, 4, false],
+      [2, 4, false],
+      [3, 4, false],
+      [4, 4, true],
+    ],
+  );
+  for (const m of mine.filter((m) => m.type === 'abstractPicture')) {
+    assert.equal(m.id, 0);
+    assert.equal(m.pixels.byteLength, 64 * 43 * 4);
+  }
+  // A change after the first picture: the running request is superseded at
+  // once and the new one starts from stage 1.
+  before = out.length;
+  const b = req('abstract', { style: 'modal', values: { 'preview-stages': 2 } });
+  const c = req('abstract', { style: 'modal', values: { 'preview-stages': 2, hops: 8 } });
+  const sup = out.find((m) => m.id === b);
+  assert.equal(sup.type, 'error');
+  assert.equal(sup.superseded, true);
+  assert.match(sup.message, /superseded/);
+  drain();
+  const after = out.slice(before);
+  assert.ok(!after.some((m) => m.request === b && out.indexOf(m) > out.indexOf(sup)), 'nothing more of b');
+  const cPics = after.filter((m) => m.request === c && m.type === 'abstractPicture').map((m) => m.stage);
+  assert.deepEqual(cPics, [1, 2]);
+  const cr = after.find((m) => m.id === c);
+  assert.equal(cr.type, 'abstracted');
+  assert.deepEqual(new Uint8Array(cr.pixels), M.abstract(small, 'modal', { hops: 8 }).pixels);
+  // Out of range: the one-line error, and nothing running is superseded by it.
+  const d = req('abstract', { style: 'modal', values: { 'preview-stages': 9 } });
+  const de = out.find((m) => m.id === d);
+  assert.equal(de.type, 'error');
+  assert.match(de.message, /preview-stages/);
+  assert.ok(!de.message.includes('\n'));
+});
+
+test('worker: a storm of 50 changes leaves one run going and memory flat', () => {
+  const { out, req, drain, tasks } = manualWorker();
+  req('load', { bytes: new Uint8Array(small).buffer });
+  // Warm up once, then measure the wasm heap across the storm.
+  req('abstract', { style: 'modal', values: { 'preview-stages': 3 } });
+  drain();
+  const heap0 = M.HEAPU8.length;
+  const ids = [];
+  for (let i = 0; i < 50; ++i) {
+    ids.push(req('abstract', { style: 'modal', values: { 'preview-stages': 3, 'growth-k': 50 + i } }));
+    if (i % 3 === 0 && tasks.length) tasks.shift()(); // some stages run in between
+  }
+  drain();
+  const replies = ids.map((id) => out.find((m) => m.id === id));
+  assert.equal(replies.filter((m) => m.type === 'abstracted').length, 1, 'one run finished');
+  assert.equal(replies.at(-1).type, 'abstracted');
+  assert.ok(replies.slice(0, -1).every((m) => m.type === 'error' && m.superseded));
+  assert.equal(tasks.length, 0, 'nothing left running');
+  assert.ok(M.HEAPU8.length <= heap0 * 1.25 + (1 << 24), `heap ${heap0} -> ${M.HEAPU8.length}`);
+});
+
+test('worker: lanes grow every stage; a superseded run stops its lane workers', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let hold = null;
+  let cancels = 0;
+  const lanes = {
+    count: 2,
+    cancel() {
+      ++cancels;
+    },
+    run(request, onProgress) {
+      return new Promise((resolve, reject) => {
+        const go = () =>
+          createLaneCore(M, (m) => {
+            if (m.type === 'progress') onProgress(m.done, m.total);
+            else if (m.type === 'lane') resolve(m.result);
+            else reject(new Error(m.message));
+          }).handle(Object.assign({ id: 1 }, request));
+        if (hold) hold.push(go);
+        else go();
+      });
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => setTimeout(fn, 0),
+    frameMs: 0,
+    lanes,
+  });
+  let id = 1;
+  const ask = async (type, fields) => {
+    const n = id++;
+    core.handle(Protocol.request(type, n, fields));
+    for (let i = 0; i < 400 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));
+    return out.find((m) => m.id === n);
+  };
+  await ask('load', { bytes: new Uint8Array(small).buffer });
+  const r = await ask('abstract', { style: 'rdp', values: { 'preview-stages': 2 } });
+  assert.equal(r.type, 'abstracted', r.message);
+  assert.equal(r.report.lanes, 2);
+  assert.deepEqual(new Uint8Array(r.pixels), M.abstract(small, 'rdp', {}).pixels);
+  const pics = out.filter((m) => m.type === 'abstractPicture' && m.request === r.id);
+  assert.deepEqual(
+    pics.map((m) => [m.stage, m.lanes]),
+    [
+      [1, 2],
+      [2, 2],
+    ],
+  );
+  // The preview grown in lanes is the one-lane preview (same budget, same picture).
+  const one = [];
+  M.abstract(small, 'rdp', { 'preview-stages': 2 }, undefined, undefined, (p) => one.push(p));
+  assert.deepEqual(new Uint8Array(pics[1].pixels), one[1].pixels);
+  // Supersede while the lanes hold the first stage: cancel() is called.
+  hold = [];
+  const n = id++;
+  core.handle(Protocol.request('abstract', n, { style: 'modal', values: { 'preview-stages': 2 } }));
+  const r2 = await ask('abstract', { style: 'modal', values: { 'preview-stages': 0 } });
+  assert.ok(cancels >= 1);
+  assert.equal(out.find((m) => m.id === n).superseded, true);
+  const held = hold;
+  hold = null;
+  held.forEach((go) => go()); // the old lanes' late results are ignored
+  // r2's own lanes were held too: release them and wait for its reply.
+  for (let i = 0; i < 400 && !(r2 && r2.type) && !out.some((m) => m.id === n + 1); ++i)
+    await new Promise((res) => setTimeout(res, 5));
+  const final = out.find((m) => m.id === n + 1);
+  assert.equal(final.type, 'abstracted', final.message);
+  assert.ok(!out.some((m) => m.type === 'abstractPicture' && m.request === n && m.stage > 1));
+});

@@ -107,6 +107,10 @@ export function initAbstractMode(app) {
     status(`Abstracting ${label}…`);
     $('abstract-cancel').hidden = false;
     const sentValues = Object.assign({}, values);
+    // Progressive: the previews the control says (its interactive default, 3,
+    // is not among the changed values), so the first picture comes at once.
+    if (!('preview-stages' in sentValues) && controls.has('preview-stages'))
+      sentValues['preview-stages'] = defaultValue(controls.get('preview-stages').spec);
     try {
       const fields = { style: style(), values: sentValues };
       const transfer = [];
@@ -188,6 +192,7 @@ export function initAbstractMode(app) {
   document.addEventListener('wholetone:abstract-picture', (e) => {
     const d = e.detail;
     if (!running || d.request !== running.request || !active) return;
+    if (!preview) document.body.dataset.abstractFirstPictureMs = String(Math.round(performance.now() - running.started));
     preview = d;
     running.grown = null; // the next stage's progress starts now
     running.stageStarted = performance.now();

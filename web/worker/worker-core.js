@@ -222,17 +222,16 @@
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
           throw new Error("abstract: reference must be the image file's bytes (ArrayBuffer)");
-        // The interactive default of the stages (params.h interactiveDefaults),
-        // as the page shows it, unless the request says otherwise.
-        const values = Object.assign({ 'preview-stages': interactive.get('preview-stages') || 0 }, msg.values || {});
+        // Previews only when the values ask for them (the page, the element and
+        // the API send their interactive default, 3).
+        const values = Object.assign({}, msg.values || {});
         const reference = msg.reference != null ? new Uint8Array(msg.reference) : null;
         // Fail fast, before superseding anything: every value and the stage
         // count are checked by asking for the first budget; the reference is
         // only read at the end of a stage, so it is checked here.
-        const previews = Math.round(Number(values['preview-stages']));
+        const previews = values['preview-stages'] === undefined ? 0 : Math.round(Number(values['preview-stages']));
         const budgets = [];
-        if (previews > 0 || !Number.isFinite(previews)) budgets.push(session.abstractStageBudget(values, 0));
-        else session.abstractStageBudget(Object.assign({}, values, { 'preview-stages': 1 }), 0);
+        if (previews !== 0) budgets.push(session.abstractStageBudget(values, 0)); // checks the values
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
           try {
@@ -259,6 +258,7 @@
           const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
           send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
         };
+        // Stage k; the first runs within this request (an error is its reply).
         const stage = (k) => {
           if (run.cancelled) return;
           const exact = k === previews;
@@ -319,7 +319,12 @@
           };
           growStage(run, msg.style, stageValues, reference, progress, done, fail);
         };
-        stage(0);
+        try {
+          stage(0);
+        } catch (e) {
+          if (abstractRun === run) abstractRun = null;
+          throw e;
+        }
       },
       export(msg) {
         if (msg.format === 'png') {
@@ -411,11 +416,6 @@
     };
     // The abstraction running (abstract requests): {id, cancelled, gen}.
     let abstractRun = null;
-    const interactive = new Map(
-      Module.paramSpecs()
-        .params.filter((p) => p.interactiveDefault !== undefined)
-        .map((p) => [p.name, p.interactiveDefault]),
-    );
     function supersede(run) {
       run.cancelled = true;
       abstractRun = null;
@@ -429,14 +429,8 @@
     function growStage(run, style, values, reference, progress, done, fail) {
       const lanes = laneCount(values);
       if (lanes <= 1) {
-        schedule(() => {
-          if (run.cancelled) return;
-          try {
-            done(session.abstractWithProgress(style, values, reference, progress), 1);
-          } catch (e) {
-            fail(e);
-          }
-        });
+        // One wasm call (stages after the first come after a yield, see stage()).
+        done(session.abstractWithProgress(style, values, reference, progress), 1);
         return;
       }
       const photo = session.render('original');

@@ -91,7 +91,6 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
     w.key("exact").value(st.exact).key("budget").value(st.budget);
     w.key("workWidth").value(st.workWidth).key("workHeight").value(st.workHeight);
     w.key("seeds").value(st.seeds).key("pixelsVisited").value(st.pixelsVisited);
-    w.key("ms").value(st.ms).key("cpuMs").value(st.cpuMs);
     w.key("equalPixels").value(r.equalShare).key("psnr").value(r.psnr);
     w.endObject();
   }
@@ -103,6 +102,13 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   w.key("lab").value(t.lab).key("seeds").value(t.seeds).key("growth").value(t.growth);
   w.key("flatten").value(t.flatten).key("style").value(t.style).key("render").value(t.render);
   w.key("abstract").value(t.total);
+  // Each stage's own wall and process CPU ms, in the order of "stages".
+  w.key("stages").beginArray();
+  for (const auto& r : s.stages()) w.value(r.stage.ms);
+  w.endArray();
+  w.key("stagesCpu").beginArray();
+  for (const auto& r : s.stages()) w.value(r.stage.cpuMs);
+  w.endArray();
   for (const auto& x : opt.timingsAfter) w.key(x.first).value(x.second);
   w.endObject();
   w.endObject();

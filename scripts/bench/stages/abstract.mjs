@@ -38,5 +38,19 @@ export default {
     averageOverlap: json.averageOverlap,
     growthMs: json.timings.growth,
     peakBytes: json.memory.peakBytes,
+    nsPerVisit: (json.timings.growth * 1e6) / json.pixelsVisited,
   }),
+  // Issue 16: the growth kernel's cost per visited pixel (growth wall time
+  // over pixels visited, one thread), natively and in wasm, and the lower
+  // bound of issue 6 (every hidden region grown past the largest owner).
+  describe: (row, json) => {
+    const ns = (j) => (j && j.pixelsVisited ? (j.timings.growth * 1e6) / j.pixelsVisited : NaN);
+    const n = ns(json.native),
+      w = ns(json.wasm);
+    const bound = row.input.includes('1024') ? '1.40 G' : '122 M';
+    return [
+      `growth: ${n.toFixed(1)} ns/visit natively, ${w.toFixed(1)} in wasm (wasm/native ${(w / n).toFixed(2)}; ` +
+        `goal <= 25 ns, <= 1.4); ${(json.native.pixelsVisited / 1e6).toFixed(1)} M visits (issue 6 lower bound ${bound})`,
+    ];
+  },
 };

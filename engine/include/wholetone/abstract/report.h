@@ -13,11 +13,12 @@
 //  "distinctColours","colours":["#rrggbb"...]}),
 //  "memory":{"scratchBytes", "peakBytes" (when given)},
 //  "stages":[{"stage" (1-based),"of","exact","budget","workWidth","workHeight",
-//             "seeds","pixelsVisited","ms","cpuMs","equalPixels" (share of
+//             "seeds","pixelsVisited","equalPixels" (share of
 //             pixels equal to the exact picture),"psnr" (dB against it;
 //             null when equal)}, previews first, the exact run last],
 //  "timings":{(given before), "palette" (palette style), "lab","seeds",
-//             "growth","flatten","style","render","abstract",(given after)}}
+//             "growth","flatten","style","render","abstract",(given after),
+//             "stages":[wall ms per stage],"stagesCpu":[process CPU ms per stage]}}
 // Hidden regions (growth-mode fast) stopped early: their sizes are lower
 // bounds, and so are the size statistics when hiddenRegions > 0
 // (sizesExact false). Without a result: InvalidArgument.

@@ -1,0 +1,97 @@
+// Progressive region abstraction in the studio (issue 16; web/app/abstract-mode.js,
+// the worker's abstractPicture events): the first picture soon after the request
+// (481x321 under 0.3 s, 1024x680 under 1 s), labelled "preview k of n", replaced by
+// better ones and finally by the exact picture (byte for byte the node module's),
+// a parameter change during a run restarting from the first stage, in Chromium.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { openApp } from './support.mjs';
+import { dataDir, root, loadModule, runCli } from '../node/support.mjs';
+
+const M = await loadModule();
+
+async function canvasPixels(page, selector) {
+  const b64 = await page.$eval(selector, (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let bin = '';
+    for (let i = 0; i < d.length; i += 0x8000) bin += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
+    return btoa(bin);
+  });
+  return new Uint8Array(Buffer.from(b64, 'base64'));
+}
+
+// Opens `file`, switches to abstraction mode and waits for the first picture.
+async function firstPicture(page, file, width) {
+  await page.waitForSelector('[data-param="method"]');
+  await page.setInputFiles('#file', file);
+  await page.waitForFunction((w) => document.getElementById('view').width === w, width, { timeout: 60000 });
+  await page.check('input[name=mode][value=abstract]');
+  await page.waitForFunction(() => document.body.dataset.abstractStage === 'preview 1 of 4', null, {
+    timeout: 30000,
+  });
+  return Number(await page.getAttribute('body', 'data-abstract-first-picture-ms'));
+}
+
+test('progressive: previews labelled in order, a change restarts, the exact picture last', async (t) => {
+  const photo = dataDir ? path.join(dataDir, 'bsds_108005.jpg') : path.join(root, 'web/samples/chelsea.png');
+  const W = dataDir ? 481 : 451;
+  const { page, problems } = await openApp(t);
+  // Every label the page shows, in order.
+  await page.evaluate(() => {
+    window.__stages = [];
+    new MutationObserver(() => {
+      const s = document.body.dataset.abstractStage;
+      if (s && window.__stages.at(-1) !== s) window.__stages.push(s);
+    }).observe(document.body, { attributes: true, attributeFilter: ['data-abstract-stage'] });
+  });
+  const ms = await firstPicture(page, photo, W);
+  t.diagnostic(`first picture at ${W} px wide: ${ms} ms after the request`);
+  assert.ok(ms < 300, `first picture after ${ms} ms (goal < 300 ms)`);
+  assert.match(await page.textContent('#abstract-stage'), /preview 1 of 4/);
+  // A change during the run: it restarts from the first stage at once.
+  await page.waitForFunction(() => document.body.dataset.abstractStage === 'preview 2 of 4', null, {
+    timeout: 30000,
+  });
+  await page.fill('#abstract-controls [data-param=hops] input[type=number]', '6');
+  await page.dispatchEvent('#abstract-controls [data-param=hops] input[type=number]', 'change');
+  await page.waitForFunction(
+    () => window.__stages.lastIndexOf('preview 1 of 4') > window.__stages.indexOf('preview 2 of 4'),
+    null,
+    { timeout: 5000 },
+  );
+  // Then every stage in order, ending with the exact picture.
+  await page.waitForFunction(() => document.body.dataset.abstractState === 'done', null, { timeout: 180000 });
+  const seq = await page.evaluate(() => window.__stages);
+  const tail = seq.slice(seq.lastIndexOf('preview 1 of 4'));
+  assert.deepEqual(tail, ['preview 1 of 4', 'preview 2 of 4', 'preview 3 of 4', 'exact'], seq.join(' | '));
+  assert.match(await page.textContent('#abstract-stage'), /exact/);
+  const shown = await canvasPixels(page, '#view');
+  const exact = M.abstract(readFileSync(photo), 'modal', { hops: 6 });
+  assert.equal(shown.length, exact.pixels.length);
+  assert.ok(Buffer.from(shown).equals(Buffer.from(exact.pixels)), 'the exact picture, byte for byte');
+  assert.deepEqual(problems, []);
+});
+
+test('progressive: the first picture of a 1024x680 photo under 1 s', async (t) => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'wt-prog-'));
+  t.after(() => rmSync(dir, { recursive: true, force: true }));
+  const src = dataDir ? path.join(dataDir, 'bsds_108005.jpg') : path.join(root, 'web/samples/chelsea.png');
+  const big = path.join(dir, 'photo-1024x680.png');
+  const r = runCli('native', ['resize', src, '1024x680', '-o', big]);
+  assert.equal(r.status, 0, String(r.stderr));
+  const { page, problems } = await openApp(t);
+  const ms = await firstPicture(page, big, 1024);
+  t.diagnostic(`first picture at 1024x680: ${ms} ms after the request`);
+  assert.ok(ms < 1000, `first picture after ${ms} ms (goal < 1 s)`);
+  // Cancel stops every stage within a second.
+  const t0 = Date.now();
+  await page.click('#abstract-cancel');
+  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled', null, { timeout: 5000 });
+  const cancelMs = Date.now() - t0;
+  t.diagnostic(`cancelled in ${cancelMs} ms`);
+  assert.ok(cancelMs < 1000, `cancel took ${cancelMs} ms`);
+  assert.deepEqual(problems, []);
+});
