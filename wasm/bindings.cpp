@@ -21,6 +21,7 @@
 
 #include "wholetone/abstract/report.h"
 #include "wholetone/abstract/session.h"
+#include "wholetone/imgproc/resize.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
 #include "wholetone/core/params.h"
@@ -608,6 +609,34 @@ class SessionJs {
       return o;
     });
   }
+  // The regiongrowth segmenter with its region growth done in the page's
+  // lane workers (Module.abstractLane of the working copy, style modal, with
+  // the session's regiongrowth values): Session::segmentFromLanes, the same
+  // segmentation as segment(). canSegmentFromLanes: the method is
+  // regiongrowth, no label map is given and the working copy is current.
+  val segmentFromLanes(const val& laneResults) {
+    return guarded([&] {
+      if (!val::global("Array").call<bool>("isArray", laneResults))
+        throwJsError("segmentFromLanes: lanes must be an array of lane results");
+      std::vector<wt::GrownLane> lanes;
+      const int n = laneResults["length"].as<int>();
+      for (int i = 0; i < n; ++i) lanes.push_back(laneFromJs(laneResults[i]));
+      throwIfError(s_.segmentFromLanes(lanes));
+      val o = val::object();
+      o.set("regions", s_.graph().numRegions);
+      o.set("edges", int(s_.graph().edges.size()));
+      o.set("ms", s_.segmentMs());
+      return o;
+    });
+  }
+  bool canSegmentFromLanes() const {
+    if (!s_.hasImage() || s_.params().getChoice("method") != "regiongrowth" || s_.hasGivenLabels())
+      return false;
+    int w = 0, h = 0;
+    wt::workingSize(s_.photo().width, s_.photo().height,
+                    int64_t(s_.params().get("working-pixels")), w, h);
+    return w == s_.working().width && h == s_.working().height;
+  }
   bool isSegmented() const { return s_.isSegmented(); }
   // The photo's size (every coordinate is the photo's) and the working
   // copy's (the size of frames, labels and views).
@@ -736,6 +765,24 @@ class SessionJs {
   val abstractWithProgress(const val& style, const val& values, const val& reference,
                            const val& onProgress) {
     return abstractOfPhoto(style, values, reference, onProgress, val::undefined());
+  }
+  // Preview stage `stage` (0-based) of the progressive abstraction of the
+  // current photo (AbstractSession::preview: the budget is the engine's own)
+  // as {stage, of, exact, budget, ..., width, height, pixels}: only the
+  // picture (no PNG, no report), so the first one comes soonest.
+  val abstractPreview(const val& style, const val& values, const val& reference, int stage) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      wt::AbstractSession a;
+      setUpAbstraction(a, val::undefined(), style, values, reference);
+      if (a.style() == wt::AbstractStyle::Palette && !a.hasReference())
+        throwJsError("the palette style needs a reference image");
+      throwIfError(a.setWorkingCopy(s_.working(), s_.photo().width, s_.photo().height));
+      wt::StagePicture rec;
+      auto img = a.preview(stage, &rec);
+      throwIfError(img.status());
+      return stageToJs(rec, img.value());
+    });
   }
   // The growth budget of preview stage `stage` (0-based) of the progressive
   // abstraction of the current photo with these values (abstraction.h
@@ -872,6 +919,8 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("applyPreset", &SessionJs::applyPreset)
       .function("segment", &SessionJs::segment)
       .function("isSegmented", &SessionJs::isSegmented)
+      .function("segmentFromLanes", &SessionJs::segmentFromLanes)
+      .function("canSegmentFromLanes", &SessionJs::canSegmentFromLanes)
       .function("width", &SessionJs::width)
       .function("height", &SessionJs::height)
       .function("workingWidth", &SessionJs::workingWidth)
@@ -894,6 +943,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
       .function("abstractStageBudget", &SessionJs::abstractStageBudget)
+      .function("abstractPreview", &SessionJs::abstractPreview)
       .function("abstractFromLanes", &SessionJs::abstractFromLanes)
       .function("setFixes", &SessionJs::setFixes)
       .function("useLabels", &SessionJs::useLabels)

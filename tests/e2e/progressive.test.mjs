@@ -28,6 +28,8 @@ async function firstPicture(page, file, width) {
   await page.waitForSelector('[data-param="method"]');
   await page.setInputFiles('#file', file);
   await page.waitForFunction((w) => document.getElementById('view').width === w, width, { timeout: 60000 });
+  // The thresholding of the new photo first (the worker does one thing at a time).
+  await page.waitForSelector('body[data-state="done"]', { timeout: 120000 });
   await page.check('input[name=mode][value=abstract]');
   await page.waitForFunction(() => document.body.dataset.abstractStage === 'preview 1 of 4', null, {
     timeout: 30000,

@@ -633,7 +633,7 @@ test('worker: lanes grow every stage; a superseded run stops its lane workers', 
   assert.deepEqual(
     pics.map((m) => [m.stage, m.lanes]),
     [
-      [1, 2],
+      [1, 1], // the first preview grows in the worker itself, while the lanes start
       [2, 2],
     ],
   );
@@ -657,4 +657,75 @@ test('worker: lanes grow every stage; a superseded run stops its lane workers', 
   const final = out.find((m) => m.id === n + 1);
   assert.equal(final.type, 'abstracted', final.message);
   assert.ok(!out.some((m) => m.type === 'abstractPicture' && m.request === n && m.stage > 1));
+});
+
+test('worker: --method regiongrowth segments in the lane workers too, with segment()\'s result', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let laneCalls = 0;
+  let fail = false;
+  const lanes = {
+    count: 2,
+    run(request, onProgress) {
+      ++laneCalls;
+      if (fail) return Promise.reject(Object.assign(new Error('no lane workers'), { laneWorkerFailed: true }));
+      return new Promise((resolve, reject) =>
+        setTimeout(
+          () =>
+            createLaneCore(M, (m) => {
+              if (m.type === 'progress') onProgress(m.done, m.total);
+              else if (m.type === 'lane') resolve(m.result);
+              else reject(new Error(m.message));
+            }).handle(Object.assign({ id: 1 }, request)),
+          1,
+        ),
+      );
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, { schedule: () => {}, frameMs: 0, lanes });
+  const plainOut = [];
+  const plain = createWorkerCore(M, (msg) => plainOut.push(msg), Protocol, { schedule: () => {}, frameMs: 0 });
+  let id = 1;
+  const wait = async (n) => {
+    for (let i = 0; i < 400 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));
+    return out.find((m) => m.id === n);
+  };
+  const photo = new Uint8Array(small);
+  for (const [c, list] of [
+    [core, out],
+    [plain, plainOut],
+  ]) {
+    c.handle(Protocol.request('load', id++, { bytes: photo.slice().buffer }));
+    c.handle(Protocol.request('setParams', id++, { values: { method: 'regiongrowth', hops: 6 } }));
+    assert.ok(!list.some((m) => m.type === 'error'), JSON.stringify(list.find((m) => m.type === 'error')));
+  }
+  const s = id++;
+  core.handle(Protocol.request('segment', s, {}));
+  // A request that needs the segmentation waits for it, then runs.
+  const v = id++;
+  core.handle(Protocol.request('view', v, { view: 'segments' }));
+  assert.ok(!out.some((m) => m.id === v), 'the view waits for the segmentation');
+  const r = await wait(s);
+  assert.equal(r.type, 'segmented', r.message);
+  assert.equal(r.lanes, 2);
+  assert.ok(laneCalls >= 2);
+  plain.handle(Protocol.request('segment', id++, {}));
+  const pr = plainOut.find((m) => m.type === 'segmented');
+  assert.equal(r.regions, pr.regions);
+  assert.equal(r.edges, pr.edges);
+  const frame = await wait(v);
+  assert.equal(frame.type, 'frame');
+  assert.deepEqual(
+    new Uint8Array(core.session.render('segments')),
+    new Uint8Array(plain.session.render('segments')),
+    'the same segmentation, pixel for pixel',
+  );
+  // Lane workers that fail: the worker segments itself.
+  fail = true;
+  const s2 = id++;
+  core.handle(Protocol.request('segment', s2, {}));
+  const r2 = await wait(s2);
+  assert.equal(r2.type, 'segmented', r2.message);
+  assert.equal(r2.lanes, 1);
+  assert.equal(r2.regions, pr.regions);
 });

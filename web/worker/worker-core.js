@@ -150,12 +150,70 @@
         send('ok', msg.id);
         if (session.isSegmented()) start();
       },
+      // With --method regiongrowth and lane workers, the region growth runs
+      // in the lanes (as an abstraction's does; Session.segmentFromLanes gives
+      // segment()'s segmentation) and the reply comes when they are done; a
+      // newer segment request or photo meanwhile wins (this one is answered
+      // with an error marked superseded). Lane workers that cannot run: here.
       segment(msg) {
         running = false;
-        const r = session.segment();
-        send('segmented', msg.id, Object.assign(r, sizes()));
-        if (view !== 'result') sendFrame(0);
-        start(true);
+        const gen = ++segmentGen;
+        const lanes = session.canSegmentFromLanes() ? laneCount({}) : 1;
+        const finish = (r, n) => {
+          send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n }));
+          if (view !== 'result') sendFrame(0);
+          start(true);
+        };
+        if (lanes <= 1) {
+          try {
+            finish(session.segment(), 1);
+          } finally {
+            settleSegment(gen);
+          }
+          return;
+        }
+        segmentPending = gen; // requests that need the segmentation wait for it
+        const values = {};
+        for (const name of regionGrowthSegmentParams) values[name] = session.getParam(name);
+        const photo = session.render('original');
+        const pgen = photoGen;
+        const stale = () => gen !== segmentGen || pgen !== photoGen;
+        Promise.all(
+          Array.from({ length: lanes }, (_, lane) =>
+            env.lanes.run(
+              {
+                pixels: photo.buffer.slice(0),
+                width: session.workingWidth(),
+                height: session.workingHeight(),
+                style: 'modal',
+                values,
+                lane,
+                lanes,
+              },
+              () => {},
+            ),
+          ),
+        )
+          .then((results) => {
+            if (stale()) throw Object.assign(new Error('superseded by a newer segment request or photo'), { superseded: true });
+            finish(session.segmentFromLanes(results), lanes);
+            settleSegment(gen);
+          })
+          .catch((e) => {
+            try {
+              if (e && e.laneWorkerFailed && !stale()) {
+                lanesBroken = true;
+                finish(session.segment(), 1);
+                settleSegment(gen);
+                return;
+              }
+            } catch (e2) {
+              e = e2;
+            }
+            const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+            send('error', msg.id, Object.assign({ message: e instanceof Error ? e.message : String(e), fatal }, e && e.superseded ? { superseded: true } : {}));
+            settleSegment(gen);
+          });
       },
       anneal(msg) {
         start();
@@ -230,8 +288,6 @@
         // count are checked by asking for the first budget; the reference is
         // only read at the end of a stage, so it is checked here.
         const previews = values['preview-stages'] === undefined ? 0 : Math.round(Number(values['preview-stages']));
-        const budgets = [];
-        if (previews !== 0) budgets.push(session.abstractStageBudget(values, 0)); // checks the values
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
           try {
@@ -258,16 +314,54 @@
           const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
           send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
         };
+        // The stage after k, after a yield (messages between two stages are
+        // answered, and a newer request supersedes this one).
+        const next = (k) =>
+          schedule(() => {
+            try {
+              stage(k + 1);
+            } catch (e) {
+              fail(e);
+            }
+          });
         // Stage k; the first runs within this request (an error is its reply).
         const stage = (k) => {
           if (run.cancelled) return;
           const exact = k === previews;
+          const t0 = now();
+          // The first preview grows here and at once (AbstractSession::preview:
+          // only the picture), while the lane workers start, so it never waits
+          // for them; so do all previews without lanes.
+          if (!exact && (k === 0 || laneCount(values) <= 1)) {
+            if (k === 0 && env && env.lanes && env.lanes.warm && laneCount(values) > 1) env.lanes.warm();
+            const p = session.abstractPreview(msg.style, values, reference, k);
+            const rec = {
+              stage: p.stage,
+              of: p.of,
+              exact: false,
+              budget: p.budget,
+              workWidth: p.width,
+              workHeight: p.height,
+              seeds: p.seeds,
+              pixelsVisited: p.pixelsVisited,
+              ms: now() - t0,
+              lanes: 1,
+            };
+            records.push(rec);
+            send(
+              'abstractPicture',
+              0,
+              Object.assign({ request: msg.id, width: p.width, height: p.height, pixels: p.pixels.buffer }, rec),
+              [p.pixels.buffer],
+            );
+            next(k);
+            return;
+          }
           let budget = Number(values['growth-budget'] || 0);
-          if (!exact) budget = budgets[k] !== undefined ? budgets[k] : session.abstractStageBudget(values, k);
+          if (!exact) budget = session.abstractStageBudget(values, k);
           // A stage is an abstraction with its budget and no previews of its own.
           const stageValues = Object.assign({}, values, { 'preview-stages': 0 });
           if (!exact) stageValues['growth-budget'] = budget;
-          const t0 = now();
           const done = (r, lanes) => {
             if (run.cancelled) return;
             const rec = {
@@ -290,13 +384,7 @@
                 Object.assign({ request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer }, rec),
                 [r.pixels.buffer],
               );
-              schedule(() => {
-                try {
-                  stage(k + 1);
-                } catch (e) {
-                  fail(e);
-                }
-              });
+              next(k);
               return;
             }
             abstractRun = null;
@@ -414,6 +502,21 @@
         if (!exact) start();
       },
     };
+    // Counts segment requests (a regiongrowth segmentation in lanes answers
+    // only if no newer one came), and the registry's regiongrowth segmenter
+    // parameters the lanes need.
+    let segmentGen = 0;
+    let segmentPending = 0; // the gen of a segmentation growing in lanes, else 0
+    const deferred = []; // requests that arrived meanwhile (see handle)
+    // A segmentation ended: the requests that waited for it run now, in order.
+    function settleSegment(gen) {
+      if (gen !== segmentGen) return; // a newer segment request settles instead
+      segmentPending = 0;
+      while (deferred.length && !segmentPending) api.handle(deferred.shift());
+    }
+    const regionGrowthSegmentParams = Module.paramSpecs()
+      .params.filter((p) => (p.methods || []).includes('regiongrowth') && p.name !== 'growth-threads')
+      .map((p) => p.name);
     // The abstraction running (abstract requests): {id, cancelled, gen}.
     let abstractRun = null;
     function supersede(run) {
@@ -507,8 +610,14 @@
       send(type, id, Object.assign(sizes(), { pixels: pixels.buffer }, fields), [pixels.buffer]);
     }
 
-    return {
+    const api = {
       handle(msg) {
+        // While a regiongrowth segmentation grows in lanes, the requests that
+        // work on the segmentation wait (a new photo or segment go ahead and win).
+        if (segmentPending && msg && !['segment', 'load', 'setImage', 'selfTest'].includes(msg.type)) {
+          deferred.push(msg);
+          return;
+        }
         try {
           if (!msg || msg.v !== Protocol.VERSION)
             throw new Error(`unsupported protocol version ${msg && msg.v}`);
@@ -537,6 +646,7 @@
       },
       session,
     };
+    return api;
   }
 
   function createLaneCore(Module, post) {
@@ -573,6 +683,17 @@
     const pending = new Map(); // lane -> reject of the request it runs
     return {
       count,
+      // Starts the lane workers that are not running yet (they load the
+      // engine in parallel), so the next run does not wait for them.
+      warm() {
+        for (let lane = 0; lane < count; ++lane)
+          if (!laneWorkers[lane])
+            try {
+              laneWorkers[lane] = startWorker();
+            } catch (e) {
+              return; // run() reports it when a lane is asked for
+            }
+      },
       // Stops every lane worker that is growing (a superseded abstraction);
       // their requests reject with `superseded`, and the next run starts new ones.
       cancel() {

@@ -98,9 +98,12 @@ bool isShapesStyle(AbstractStyle s) {
 
 // abstractImage, with the growth either done here (lanes == nullptr) or
 // handed in as lanes grown elsewhere (abstractImageFromLanes).
+// `stageBudget` (optional): a preview stage's growth budget from the seed
+// count (previewAbstraction), applied once the seeds are placed.
 Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params,
                                  const AbstractStyle* styleOverride, const PaletteResult* palette,
-                                 const GrowthProgress& progress, std::vector<GrownLane>* grown) {
+                                 const GrowthProgress& progress, std::vector<GrownLane>* grown,
+                                 const std::function<int64_t(int)>* stageBudget = nullptr) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("abstract: image has no pixels");
   Status styleError = Status::ok();
@@ -144,6 +147,7 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
   // in full; the others only need the ownership map, and regions that
   // provably own no pixel may stop early (exact, see growRegions).
   GrowthParams gp = growthParamsFrom(params);
+  if (stageBudget) gp.budget = (*stageBudget)(int(a.seeds.seeds.size()));
   if (shapesStyle && gp.mode == GrowthMode::Fast) gp.mode = GrowthMode::Full;
   auto regions =
       grown ? mergeLanes(a.seeds.seeds, photo.width, photo.height, *grown, ownership)
@@ -247,7 +251,7 @@ int previewStageCount(const ParamSet& params) {
 
 int64_t previewBudget(const ParamSet& params, int stage, int width, int height, int seeds) {
   // Stage 1 aims at a fixed amount of work (kFirstPreviewVisits pixels
-  // visited over all regions, about 0.1 s natively), so the first picture
+  // visited over all regions, a few tens of ms natively), so the first picture
   // comes as fast at 1024x680 as at 481x321; the next stages at 1/32 and
   // 1/8 of the pixels per region, i.e. about 3 % and 12 % of the work of the
   // exact run, which on photos grows most regions over most of the image.
@@ -273,15 +277,13 @@ Result<ImageRGBA8> previewAbstraction(const ImageRGBA8& photo, const ParamSet& p
                            std::to_string(n) + "] (preview-stages " + std::to_string(n) + ")");
   Stopwatch wall;
   CpuStopwatch cpu;
-  // The seeds decide the first stage's budget: placed once more inside
-  // abstractWith (a few ms; the stage stays one self-contained call).
-  auto seeds = placeSeeds(toLab(photo), seedParamsFrom(params));
-  if (!seeds) return seeds.status();
-  const int64_t budget =
-      previewBudget(params, stage, photo.width, photo.height, int(seeds.value().seeds.size()));
-  ParamSet p = params;
-  WT_RETURN_IF_ERROR(p.set("growth-budget", double(budget)));
-  auto a = abstractWith(photo, p, styleOverride, palette, nullptr, nullptr);
+  // The seeds decide the stage's budget (the run places them once).
+  int64_t budget = 0;
+  const std::function<int64_t(int)> budgetOf = [&](int seeds) {
+    budget = previewBudget(params, stage, photo.width, photo.height, seeds);
+    return budget;
+  };
+  auto a = abstractWith(photo, params, styleOverride, palette, nullptr, nullptr, &budgetOf);
   if (!a) return a.status();
   if (record) {
     record->stage = stage;
@@ -339,6 +341,20 @@ Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& 
   Ownership own(photo.width, photo.height);
   auto regions = growOwnedRegions(lab, seeds.value().seeds, growthParamsFrom(params),
                                   params.getInt("growth-threads"), own);
+  if (!regions) return regions.status();
+  FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
+  return std::move(flat.labels);
+}
+
+Result<LabelImage> segmentRegionGrowthFromLanes(const ImageRGBA8& photo, const ParamSet& params,
+                                                std::vector<GrownLane>& lanes) {
+  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
+    return invalidArgument("regiongrowth: image has no pixels");
+  LabImage lab = toLab(photo);
+  auto seeds = placeSeeds(lab, seedParamsFrom(params));
+  if (!seeds) return seeds.status();
+  Ownership own(photo.width, photo.height);
+  auto regions = mergeLanes(seeds.value().seeds, photo.width, photo.height, lanes, own);
   if (!regions) return regions.status();
   FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
   return std::move(flat.labels);

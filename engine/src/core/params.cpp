@@ -127,7 +127,7 @@ const std::vector<ParamSpec> kParams = {
    ParamApply::Segment, "regiongrowth", "modal,rdp,fourier,bw,palette"},
   {"preview-stages", T::Int, 0, 0, 3, 1, "Preview stages",
    "Progressive abstraction (issue 16): this many quick pictures before the exact one, each "
-   "with a growth budget (the first about 1.5 M pixel visits in all, then W*H/32 and W*H/8 "
+   "with a growth budget (the first about 0.3 M pixel visits in all, then W*H/32 and W*H/8 "
    "pixels per region); the exact picture is the same for every value.", "regiongrowth", "",
    ParamApply::Abstraction, "", "modal,rdp,fourier,bw,palette"},
   {"rdp-epsilon", T::Float, 4, 0, 100, 0.1, "RDP epsilon",

@@ -232,4 +232,16 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
   return out;
 }
 
+Result<LabelImage> segmentGiven(const ImageRGBA8& photo, const ParamSet& params, LabelImage raw) {
+  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
+    return invalidArgument("segment: the image has no pixels");
+  if (raw.width != photo.width || raw.height != photo.height || raw.labels.size() != photo.size())
+    return invalidArgument("segment: the given labels are not the photo's size");
+  if (isFlat(photo)) raw.labels.assign(photo.size(), 0);
+  relabelConnected(raw);
+  WT_RETURN_IF_ERROR(checkRegionLimit(raw.numRegions, params,
+                                      "the " + params.getChoice("method") + " segmentation"));
+  return raw;
+}
+
 }  // namespace wt

@@ -1,6 +1,8 @@
 // session.cpp - the pipeline facade. See session.h.
 #include "wholetone/threshold/session.h"
 
+#include "wholetone/abstract/abstraction.h"
+
 #include <cstring>
 
 #include "wholetone/core/image_io.h"
@@ -253,7 +255,26 @@ Status Session::segment() {
 // segment() on the current working copy. Given labels and features are
 // checked against the photo or working size when set; a working size
 // changed since then is caught here.
-Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu) {
+Status Session::segmentFromLanes(std::vector<GrownLane>& lanes) {
+  if (!hasImage()) return invalidArgument("no photo loaded");
+  if (params_.getChoice("method") != "regiongrowth")
+    return invalidArgument("segmentFromLanes needs the regiongrowth segmenter, not '" +
+                           params_.getChoice("method") + "'");
+  if (hasGivenLabels()) return invalidArgument("segmentFromLanes: given labels are in use");
+  int w = 0, h = 0;
+  workingSize(photo_.width, photo_.height, int64_t(params_.get("working-pixels")), w, h);
+  if (w != working().width || h != working().height)
+    return invalidArgument("segmentFromLanes: the working size changed; segment() makes the copy");
+  SegmentTimings t;
+  Stopwatch clock;
+  CpuStopwatch cpu;
+  WT_RETURN_IF_ERROR(segmentWorkingCopy(t, clock, cpu, &lanes));
+  timings_ = t;
+  return Status::ok();
+}
+
+Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu,
+                                   std::vector<GrownLane>* lanes) {
   const ImageRGBA8& work = working();
   auto fits = [&](const IntImage& m) {
     return (m.width == work.width && m.height == work.height) ||
@@ -275,6 +296,12 @@ Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopw
     labels.numRegions = mx + 1;
     relabelConnected(labels);
     WT_RETURN_IF_ERROR(checkRegionLimit(labels.numRegions, params_, "the label map"));
+  } else if (lanes) {
+    auto raw = segmentRegionGrowthFromLanes(work, params_, *lanes);
+    if (!raw) return raw.status();
+    auto seg = segmentGiven(work, params_, raw.take());
+    if (!seg) return seg.status();
+    labels = seg.take();
   } else {
     auto seg = wt::segment(work, params_);
     if (!seg) return seg.status();

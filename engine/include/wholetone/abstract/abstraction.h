@@ -117,7 +117,7 @@ Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamS
 // The last stage is the exact run, byte-identical to abstractImage.
 // "preview-stages" (0..3) says how many previews come first.
 constexpr int kMaxPreviewStages = 3;
-constexpr int64_t kFirstPreviewVisits = 1500000;
+constexpr int64_t kFirstPreviewVisits = 300000;
 
 struct StagePicture {
   int stage = 0;      // 0-based
@@ -147,5 +147,10 @@ GrowthParams growthParamsFrom(const ParamSet& params);
 
 // Segmenter entry point for segment(): seeds, growth, ownership, flattening.
 Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& params);
+// The same labels from lanes grown elsewhere (growAbstractionLane on this
+// photo with these parameters, any style but rdp/fourier; the page's lane
+// workers): seeds placed again, the lanes merged (mergeLanes), flattened.
+Result<LabelImage> segmentRegionGrowthFromLanes(const ImageRGBA8& photo, const ParamSet& params,
+                                                std::vector<GrownLane>& lanes);
 
 }  // namespace wt

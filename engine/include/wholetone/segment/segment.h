@@ -53,6 +53,13 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
 // bytes per pixel. Bad input: an empty image: InvalidArgument.
 Result<LabelImage> segmentQuickShift(const ImageRGBA8& photo, const ParamSet& params);
 
+// segment() with the segmenter's raw result computed elsewhere (the
+// regiongrowth labels grown in the page's lane workers, Session::
+// segmentFromLanes): the same flat-image rule, 4-connected relabelling and
+// region limit, so it equals segment() when `raw` is what the chosen
+// segmenter returns for this photo and these parameters.
+Result<LabelImage> segmentGiven(const ImageRGBA8& photo, const ParamSet& params, LabelImage raw);
+
 // The region limit (parameter "max-regions", default 1,000,000; README
 // "Limits"): TooLarge "WHAT has N regions, above the limit of M
 // (--max-regions); ..." when numRegions exceeds it. segment() applies it to

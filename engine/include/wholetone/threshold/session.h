@@ -51,6 +51,8 @@
 
 namespace wt {
 
+struct GrownLane;  // abstract/lanes.h
+
 struct FixPoint {
   int x = 0, y = 0;
   FixValue value = FixValue::Free;
@@ -125,6 +127,13 @@ class Session {
   // by features, builds the graph and starts a fresh optimisation with the
   // fixes re-applied by position.
   Status segment();
+  // segment() with "method" regiongrowth, its region growth done elsewhere:
+  // `lanes` grown (abstract/abstraction.h growAbstractionLane, style modal)
+  // from the working copy (working()) with these parameters, e.g. by the
+  // page's lane workers. The same segmentation, graph and run as segment().
+  // InvalidArgument when the method is another one, or when the working
+  // size changed since working() was taken (segment() makes the new copy).
+  Status segmentFromLanes(std::vector<GrownLane>& lanes);
   bool isSegmented() const { return graph_.numRegions > 0; }
   const LabelImage& labels() const { return labels_; }
   const RegionGraph& graph() const { return graph_; }
@@ -184,7 +193,9 @@ class Session {
   Status requireSegmented() const;
   Status checkMap(const IntImage& m, const std::string& what) const;
   IntImage toWorkingMap(const IntImage& m) const;
-  Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu);
+  // `lanes`: the regiongrowth segmenter's growth done elsewhere (segmentFromLanes).
+  Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu,
+                            std::vector<GrownLane>* lanes = nullptr);
   bool regionPixel(int region, int& x, int& y) const;
   Status startOptimisation();
   Status applyChanges(const std::vector<std::string>& names);
