@@ -21,11 +21,11 @@
 
 #include "wholetone/abstract/report.h"
 #include "wholetone/abstract/session.h"
-#include "wholetone/imgproc/resize.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/version.h"
+#include "wholetone/imgproc/resize.h"
 #include "wholetone/threshold/session.h"
 
 using emscripten::val;
@@ -485,7 +485,8 @@ val runAbstraction(wt::AbstractSession& a, const val& onProgress,
     // Growth progress to JS (regions grown, of all), from inside the one
     // call: the worker posts it to the page while the call goes on.
     // Pictures of the progressive stages, from inside the same call.
-    throwIfError(a.run(progressFromJs(onProgress, "abstract"), pictureFromJs(onPicture, "abstract")));
+    throwIfError(
+        a.run(progressFromJs(onProgress, "abstract"), pictureFromJs(onPicture, "abstract")));
   } else {
     if (!val::global("Array").call<bool>("isArray", laneResults))
       throwJsError("abstractFromLanes: lanes must be an array of lane results");
@@ -633,8 +634,8 @@ class SessionJs {
     if (!s_.hasImage() || s_.params().getChoice("method") != "regiongrowth" || s_.hasGivenLabels())
       return false;
     int w = 0, h = 0;
-    wt::workingSize(s_.photo().width, s_.photo().height,
-                    int64_t(s_.params().get("working-pixels")), w, h);
+    wt::workingSize(s_.photo().width, s_.photo().height, int64_t(s_.params().get("working-pixels")),
+                    w, h);
     return w == s_.working().width && h == s_.working().height;
   }
   bool isSegmented() const { return s_.isSegmented(); }
@@ -801,8 +802,8 @@ class SessionJs {
       const wt::ImageRGBA8& w = s_.working();
       auto seeds = wt::placeSeeds(wt::toLab(w), wt::seedParamsFrom(a.params()));
       throwIfError(seeds.status());
-      return double(wt::previewBudget(a.params(), stage, w.width, w.height,
-                                      int(seeds.value().seeds.size())));
+      return double(
+          wt::previewBudget(a.params(), stage, w.width, w.height, int(seeds.value().seeds.size())));
     });
   }
 

@@ -119,7 +119,8 @@ Status runAbstract(const Args& args) {
 CommandRegistration abstractCmd(
     {"abstract",
      "abstract IMAGE -o OUT.png [--style modal|rdp|fourier|bw|palette] [--palette-from REF "
-     "--k N] [--svg OUT.svg] [--export-size WxH] [--regions-overlay O.png] [--preview P.png] [--json]",
+     "--k N] [--svg OUT.svg] [--export-size WxH] [--regions-overlay O.png] [--preview P.png] "
+     "[--json]",
      "Abstract a photo with overlapping region growth (GI 2020).",
      {{"o", true, "output PNG"},
       {"palette-from", true, "reference image whose k-means palette recolours the regions"},

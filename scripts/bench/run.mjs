@@ -157,7 +157,8 @@ for (const stage of stages) {
       );
     });
     // A stage's own lines (stage.describe(row, {native, wasm} JSON of the last runs)).
-    if (stage.describe) for (const line of stage.describe(row, lastByKind)) console.log(`${''.padEnd(34)}${line}`);
+    if (stage.describe)
+      for (const line of stage.describe(row, lastByKind)) console.log(`${''.padEnd(34)}${line}`);
     // A stage's goal (extra.goalMs) beside the measurement.
     if (row.extra && row.extra.goalMs !== undefined)
       console.log(

@@ -17,7 +17,8 @@ async function canvasPixels(page, selector) {
   const b64 = await page.$eval(selector, (c) => {
     const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
     let bin = '';
-    for (let i = 0; i < d.length; i += 0x8000) bin += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
+    for (let i = 0; i < d.length; i += 0x8000)
+      bin += String.fromCharCode.apply(null, d.subarray(i, i + 0x8000));
     return btoa(bin);
   });
   return new Uint8Array(Buffer.from(b64, 'base64'));
@@ -91,7 +92,9 @@ test('progressive: the first picture of a 1024x680 photo under 1 s', async (t) =
   // Cancel stops every stage within a second.
   const t0 = Date.now();
   await page.click('#abstract-cancel');
-  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled', null, { timeout: 5000 });
+  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled', null, {
+    timeout: 5000,
+  });
   const cancelMs = Date.now() - t0;
   t.diagnostic(`cancelled in ${cancelMs} ms`);
   assert.ok(cancelMs < 1000, `cancel took ${cancelMs} ms`);

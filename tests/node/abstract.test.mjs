@@ -523,7 +523,9 @@ test('worker: progressive pictures come in order, then the exact reply; a new re
   assert.ok(out.slice(before).some((m) => m.type === 'abstractPicture' && m.request === a && m.stage === 1));
   drain();
   const mine = out.slice(before).filter((m) => m.request === a || m.id === a);
-  const kinds = mine.map((m) => (m.type === 'abstractPicture' ? `p${m.stage}` : m.type === 'abstracted' ? 'x' : m.type));
+  const kinds = mine.map((m) =>
+    m.type === 'abstractPicture' ? `p${m.stage}` : m.type === 'abstracted' ? 'x' : m.type,
+  );
   const pics = kinds.filter((k) => k !== 'abstractProgress');
   assert.deepEqual(pics, ['p1', 'p2', 'p3', 'x'], kinds.join(' '));
   // Progress of each stage ends before that stage's picture.
@@ -659,7 +661,7 @@ test('worker: lanes grow every stage; a superseded run stops its lane workers', 
   assert.ok(!out.some((m) => m.type === 'abstractPicture' && m.request === n && m.stage > 1));
 });
 
-test('worker: --method regiongrowth segments in the lane workers too, with segment()\'s result', async () => {
+test("worker: --method regiongrowth segments in the lane workers too, with segment()'s result", async () => {
   const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
   let laneCalls = 0;
   let fail = false;
@@ -667,7 +669,8 @@ test('worker: --method regiongrowth segments in the lane workers too, with segme
     count: 2,
     run(request, onProgress) {
       ++laneCalls;
-      if (fail) return Promise.reject(Object.assign(new Error('no lane workers'), { laneWorkerFailed: true }));
+      if (fail)
+        return Promise.reject(Object.assign(new Error('no lane workers'), { laneWorkerFailed: true }));
       return new Promise((resolve, reject) =>
         setTimeout(
           () =>
@@ -682,9 +685,16 @@ test('worker: --method regiongrowth segments in the lane workers too, with segme
     },
   };
   const out = [];
-  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, { schedule: () => {}, frameMs: 0, lanes });
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: () => {},
+    frameMs: 0,
+    lanes,
+  });
   const plainOut = [];
-  const plain = createWorkerCore(M, (msg) => plainOut.push(msg), Protocol, { schedule: () => {}, frameMs: 0 });
+  const plain = createWorkerCore(M, (msg) => plainOut.push(msg), Protocol, {
+    schedule: () => {},
+    frameMs: 0,
+  });
   let id = 1;
   const wait = async (n) => {
     for (let i = 0; i < 400 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));

@@ -192,7 +192,8 @@ export function initAbstractMode(app) {
   document.addEventListener('wholetone:abstract-picture', (e) => {
     const d = e.detail;
     if (!running || d.request !== running.request || !active) return;
-    if (!preview) document.body.dataset.abstractFirstPictureMs = String(Math.round(performance.now() - running.started));
+    if (!preview)
+      document.body.dataset.abstractFirstPictureMs = String(Math.round(performance.now() - running.started));
     preview = d;
     running.grown = null; // the next stage's progress starts now
     running.stageStarted = performance.now();
@@ -211,7 +212,11 @@ export function initAbstractMode(app) {
   document.addEventListener('wholetone:abstract-progress', (e) => {
     if (!running || (e.detail.request !== undefined && e.detail.request !== running.request)) return;
     const { done, total } = e.detail;
-    running.grown = { done, total, secs: (performance.now() - (running.stageStarted || running.started)) / 1000 };
+    running.grown = {
+      done,
+      total,
+      secs: (performance.now() - (running.stageStarted || running.started)) / 1000,
+    };
   });
   function finish() {
     clearInterval(running.timer);

@@ -195,7 +195,10 @@
           ),
         )
           .then((results) => {
-            if (stale()) throw Object.assign(new Error('superseded by a newer segment request or photo'), { superseded: true });
+            if (stale())
+              throw Object.assign(new Error('superseded by a newer segment request or photo'), {
+                superseded: true,
+              });
             finish(session.segmentFromLanes(results), lanes);
             settleSegment(gen);
           })
@@ -211,7 +214,14 @@
               e = e2;
             }
             const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
-            send('error', msg.id, Object.assign({ message: e instanceof Error ? e.message : String(e), fatal }, e && e.superseded ? { superseded: true } : {}));
+            send(
+              'error',
+              msg.id,
+              Object.assign(
+                { message: e instanceof Error ? e.message : String(e), fatal },
+                e && e.superseded ? { superseded: true } : {},
+              ),
+            );
             settleSegment(gen);
           });
       },
@@ -287,7 +297,8 @@
         // Fail fast, before superseding anything: every value and the stage
         // count are checked by asking for the first budget; the reference is
         // only read at the end of a stage, so it is checked here.
-        const previews = values['preview-stages'] === undefined ? 0 : Math.round(Number(values['preview-stages']));
+        const previews =
+          values['preview-stages'] === undefined ? 0 : Math.round(Number(values['preview-stages']));
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
           try {
@@ -351,7 +362,10 @@
             send(
               'abstractPicture',
               0,
-              Object.assign({ request: msg.id, width: p.width, height: p.height, pixels: p.pixels.buffer }, rec),
+              Object.assign(
+                { request: msg.id, width: p.width, height: p.height, pixels: p.pixels.buffer },
+                rec,
+              ),
               [p.pixels.buffer],
             );
             next(k);
@@ -381,7 +395,10 @@
               send(
                 'abstractPicture',
                 0,
-                Object.assign({ request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer }, rec),
+                Object.assign(
+                  { request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer },
+                  rec,
+                ),
                 [r.pixels.buffer],
               );
               next(k);

@@ -1,10 +1,9 @@
 // session.cpp - the pipeline facade. See session.h.
 #include "wholetone/threshold/session.h"
 
-#include "wholetone/abstract/abstraction.h"
-
 #include <cstring>
 
+#include "wholetone/abstract/abstraction.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/overlay.h"

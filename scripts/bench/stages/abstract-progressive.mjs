@@ -12,11 +12,17 @@ export default {
     ),
   args: (photo, out) => ['abstract', photo, '-o', `${out}.png`, '--preview-stages', '3', '--json'],
   timeMs: (json) => json.timings.abstract,
-  extra: (json) => ({ stages: json.stages, stageMs: json.timings.stages, stageCpuMs: json.timings.stagesCpu }),
+  extra: (json) => ({
+    stages: json.stages,
+    stageMs: json.timings.stages,
+    stageCpuMs: json.timings.stagesCpu,
+  }),
   describe: (row, json) =>
     json.native.stages.map((s, i) => {
       const w = json.wasm ? json.wasm.timings.stages[i] : NaN;
-      const close = s.exact ? 'exact' : `${(100 * s.equalPixels).toFixed(1)} % equal, ${s.psnr.toFixed(1)} dB`;
+      const close = s.exact
+        ? 'exact'
+        : `${(100 * s.equalPixels).toFixed(1)} % equal, ${s.psnr.toFixed(1)} dB`;
       return (
         `stage ${s.stage}/${s.of} budget ${s.budget || 'none'}: ${json.native.timings.stages[i].toFixed(0)} ms ` +
         `(${json.native.timings.stagesCpu[i].toFixed(0)} CPU) natively, ${w.toFixed(0)} ms wasm; ${close}`

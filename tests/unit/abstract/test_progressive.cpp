@@ -66,7 +66,8 @@ TEST_CASE("progressive: previews in order, then the exact picture byte for byte"
           REQUIRE(seen[i].image.height == photo.height);
           REQUIRE(seen[i].image.pixels.size() == photo.size() * 4);
           bool opaque = true;
-          for (size_t p = 0; p < photo.size(); ++p) opaque = opaque && seen[i].image.pixels[4 * p + 3] == 255;
+          for (size_t p = 0; p < photo.size(); ++p)
+            opaque = opaque && seen[i].image.pixels[4 * p + 3] == 255;
           CHECK(opaque);
           if (i < 3) {
             CHECK(seen[i].budget > lastBudget);  // each stage does more work

@@ -108,26 +108,24 @@ Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamS
 // the pixels covered by stopped regions alone are guesses (the lowest id).
 // Stage budgets (previewBudget): stage 1 kFirstPreviewVisits / seeds (a
 // fixed amount of work, so the first picture comes as fast for big photos),
-// stage 2 W*H/32, stage 3 W*H/8, each at least 4x the stage before (about 3 % and 12 % of the exact run's
-// work), never above a user's own growth-budget. Chosen from measurements
-// on the dev photos (README "Progressive abstraction": time and closeness
-// to the exact picture per stage); we measured the paper's growth on an
-// area-averaged copy at 1/4 and 1/2 of the sides as well, and it was
-// further from the exact picture than a budget of the same cost.
-// The last stage is the exact run, byte-identical to abstractImage.
-// "preview-stages" (0..3) says how many previews come first.
+// stage 2 W*H/32, stage 3 W*H/8, each at least 4x the stage before (about 3 % and 12 % of the exact
+// run's work), never above a user's own growth-budget. Chosen from measurements on the dev photos
+// (README "Progressive abstraction": time and closeness to the exact picture per stage); we
+// measured the paper's growth on an area-averaged copy at 1/4 and 1/2 of the sides as well, and it
+// was further from the exact picture than a budget of the same cost. The last stage is the exact
+// run, byte-identical to abstractImage. "preview-stages" (0..3) says how many previews come first.
 constexpr int kMaxPreviewStages = 3;
 constexpr int64_t kFirstPreviewVisits = 300000;
 
 struct StagePicture {
-  int stage = 0;      // 0-based
-  int stages = 1;     // previews + 1 (the exact run)
-  bool exact = true;  // the last stage: the exact abstraction
+  int stage = 0;       // 0-based
+  int stages = 1;      // previews + 1 (the exact run)
+  bool exact = true;   // the last stage: the exact abstraction
   int64_t budget = 0;  // the stage's growth budget (0: the exact run's own)
   int workWidth = 0, workHeight = 0;
   int seeds = 0;
   int64_t pixelsVisited = 0;
-  double ms = 0, cpuMs = 0;  // the stage's own wall and process CPU time
+  double ms = 0, cpuMs = 0;           // the stage's own wall and process CPU time
   const ImageRGBA8* image = nullptr;  // valid during the callback only
 };
 using PictureCallback = std::function<void(const StagePicture&)>;
