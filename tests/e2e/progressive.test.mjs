@@ -100,3 +100,69 @@ test('progressive: the first picture of a 1024x680 photo under 1 s', async (t) =
   assert.ok(cancelMs < 1000, `cancel took ${cancelMs} ms`);
   assert.deepEqual(problems, []);
 });
+
+test('progressive: the API calls onPicture per stage; the element draws each picture', async (t) => {
+  const { page, problems } = await openApp(t, '/embed-example.html');
+  const small = readFileSync(path.join(root, 'tests/data/small.png')).toString('base64');
+  const r = await page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const { createWholetone } = await import('/lib/wholetone.mjs');
+    const wt = createWholetone();
+    await wt.load(bytes);
+    const seen = [];
+    const res = await wt.abstract({
+      style: 'bw',
+      onPicture: (p) => seen.push([p.stage, p.of, p.exact, p.width]),
+    });
+    // A second call supersedes a running one: the first rejects, marked.
+    const first = wt.abstract({ style: 'modal' });
+    const second = wt.abstract({ style: 'modal', values: { hops: 8 } });
+    const superseded = await first.then(
+      () => false,
+      (e) => e.superseded === true,
+    );
+    const last = await second;
+    wt.terminate();
+    // The element: mode="abstract" draws every picture as it comes.
+    const el = document.createElement('wholetone-image');
+    const pictures = [];
+    el.addEventListener('wholetone-picture', (e) =>
+      pictures.push([e.detail.stage, e.detail.of, e.detail.exact]),
+    );
+    const done = new Promise((resolve) => el.addEventListener('wholetone-done', (e) => resolve(e.detail)));
+    el.setAttribute('mode', 'abstract');
+    el.setAttribute('src', URL.createObjectURL(new Blob([bytes], { type: 'image/png' })));
+    document.body.append(el);
+    const detail = await done;
+    const c = el.canvas;
+    const px = Array.from(c.getContext('2d').getImageData(0, 0, c.width, c.height).data);
+    return {
+      seen,
+      bw: Array.from(res.image.data),
+      superseded,
+      lastStages: last.report.stages.length,
+      pictures,
+      stages: detail.stages.length,
+      px,
+    };
+  }, small);
+  assert.deepEqual(r.seen, [
+    [1, 4, false, 64],
+    [2, 4, false, 64],
+    [3, 4, false, 64],
+    [4, 4, true, 64],
+  ]);
+  const smallBytes = readFileSync(path.join(root, 'tests/data/small.png'));
+  assert.deepEqual(Uint8Array.from(r.bw), M.abstract(smallBytes, 'bw', {}).pixels);
+  assert.equal(r.superseded, true);
+  assert.equal(r.lastStages, 4);
+  assert.deepEqual(r.pictures, [
+    [1, 4, false],
+    [2, 4, false],
+    [3, 4, false],
+    [4, 4, true],
+  ]);
+  assert.equal(r.stages, 4);
+  assert.deepEqual(Uint8Array.from(r.px), M.abstract(smallBytes, 'modal', {}).pixels);
+  assert.deepEqual(problems, []);
+});

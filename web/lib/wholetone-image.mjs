@@ -22,6 +22,12 @@
 // parameter only redraws; an 'export' one (the tracer's) changes only what
 // exportSvg() writes.
 //
+// mode="abstract" shows the region abstraction (GI 2020) instead, in the
+// style of abstract-style (modal, rdp, fourier, bw; default modal) with the
+// registry's "regiongrowth" parameters as attributes: progressive (issue 16),
+// each picture drawn as it comes, previews ("preview-stages", 3 by default)
+// then the exact one ('wholetone-picture' {detail: {stage, of, exact}} for
+// each; state "abstracting" meanwhile).
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
 // regions, progress, segmented, warning}} after each render (segmented:
 // whether this render segmented the photo anew; warning: the photo's
@@ -30,7 +36,7 @@
 // {message, error}} when the engine refuses the photo or a parameter - the
 // message is also shown as text inside the element, and the previous picture
 // stays. The element's `state` attribute is one of empty (no src), loading,
-// segmenting, optimising, done, error (for CSS or tests). Each element runs its own
+// segmenting, optimising, abstracting, done, error (for CSS or tests). Each element runs its own
 // engine worker; removing the element from the page terminates it. If the
 // engine crashes, the element starts a new one and renders again (once; a
 // second crash before a good render shows the error, and the next attribute
@@ -117,7 +123,7 @@ export class WholetoneImage extends HTMLElement {
   }
 
   _relevant(name) {
-    if (name === 'src' || name === 'preset') return true;
+    if (name === 'src' || name === 'preset' || name === 'mode' || name === 'abstract-style') return true;
     if (OWN_ATTRIBUTES.has(name) || name.startsWith('data-') || name.startsWith('aria-')) return false;
     return this._specs ? this._specs.params.some((p) => p.name === name) : true;
   }
@@ -222,6 +228,45 @@ export class WholetoneImage extends HTMLElement {
     );
   }
 
+  // mode="abstract": the region abstraction (GI 2020) of the photo, its
+  // pictures drawn as they come (progressive, issue 16: previews, then the
+  // exact one), each announced by 'wholetone-picture' {detail: {stage, of,
+  // exact}}; 'wholetone-done' then carries {width, height, stages, warning}.
+  async _abstract(wt, values) {
+    this._setState('abstracting');
+    const own = {};
+    for (const p of this._specs.params)
+      if (p.group === 'regiongrowth' && p.name !== 'style' && this.hasAttribute(p.name))
+        own[p.name] = values[p.name];
+    const r = await wt.abstract({
+      style: this.getAttribute('abstract-style') || 'modal',
+      values: own,
+      onPicture: (pic) => {
+        if (this._dirty || !this.isConnected) return;
+        this._draw({ width: pic.width, height: pic.height, pixels: pic.image.data });
+        this.dispatchEvent(
+          new CustomEvent('wholetone-picture', {
+            bubbles: true,
+            composed: true,
+            detail: { stage: pic.stage, of: pic.of, exact: pic.exact },
+          }),
+        );
+      },
+    });
+    if (this._dirty) return;
+    this._error.hidden = true;
+    this._error.textContent = '';
+    this._recovered = false;
+    this._setState('done');
+    this.dispatchEvent(
+      new CustomEvent('wholetone-done', {
+        bubbles: true,
+        composed: true,
+        detail: { width: r.width, height: r.height, stages: r.report.stages, warning: r.warning || null },
+      }),
+    );
+  }
+
   _onFrame(frame) {
     // The live view while the optimiser runs (frames of an abandoned run are not drawn).
     if (!this._optimising || this._dirty) return;
@@ -275,6 +320,10 @@ export class WholetoneImage extends HTMLElement {
         this._regions = null;
       }
       if (this._dirty) return;
+      if (this.getAttribute('mode') === 'abstract') {
+        await this._abstract(wt, values);
+        return;
+      }
       if (plan.segment) {
         // A new segmentation starts the optimiser from the seed.
         this._setState('segmenting');
@@ -309,7 +358,8 @@ export class WholetoneImage extends HTMLElement {
       );
     } catch (error) {
       this._optimising = false;
-      if ((error && error.name === 'AbortError') || this._dirty || !this.isConnected) return; // superseded
+      if ((error && (error.name === 'AbortError' || error.superseded)) || this._dirty || !this.isConnected)
+        return; // superseded
       // A crash is handled by _onCrash (which renders again once).
       if (this._wt === null || !this._wt.alive) return;
       this._showError(error);

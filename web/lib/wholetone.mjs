@@ -97,6 +97,17 @@ function draw(target, frame) {
 //                      (a wasm trap, a failed start), not after terminate()
 export function createWholetone(options = {}) {
   const progressListeners = new Set(); // the optimise() calls waiting for convergence
+  const abstractListeners = new Map(); // request id -> {onPicture, onProgress} of abstract()
+  const safely = (fn, arg) => {
+    if (!fn) return;
+    try {
+      fn(arg);
+    } catch (err) {
+      setTimeout(() => {
+        throw err;
+      });
+    }
+  };
   const failListeners = (err) => {
     for (const l of [...progressListeners]) l.fail(err);
   };
@@ -109,6 +120,24 @@ export function createWholetone(options = {}) {
     },
     onFrame: (frame) => {
       if (options.onFrame) options.onFrame(frame);
+    },
+    onAbstractPicture: (m) => {
+      const l = abstractListeners.get(m.request);
+      if (l)
+        safely(l.onPicture, {
+          stage: m.stage,
+          of: m.of,
+          exact: false,
+          budget: m.budget,
+          ms: m.ms,
+          width: m.width,
+          height: m.height,
+          image: new ImageData(new Uint8ClampedArray(m.pixels), m.width, m.height),
+        });
+    },
+    onAbstractProgress: (m) => {
+      const l = abstractListeners.get(m.request);
+      if (l) safely(l.onProgress, { done: m.done, total: m.total });
     },
     // The optimiser stopped on an error (the instance stays usable): optimise() rejects.
     onError: failListeners,
@@ -223,6 +252,59 @@ export function createWholetone(options = {}) {
           (err) => finish(err),
         );
       });
+    },
+    // Region abstraction (GI 2020) of the loaded photo, progressive (issue
+    // 16): onPicture({stage, of, exact, budget, ms, width, height, image:
+    // ImageData}) is called with each preview ("preview-stages" of them, 3
+    // unless `values` says otherwise) and finally with the exact picture,
+    // which is also what the promise resolves with: {width, height, image,
+    // png: Blob, svg (rdp/fourier, else null), report, warning}.
+    // onProgress({done, total}): regions grown in the current stage. style:
+    // modal | rdp | fourier | bw | palette (which needs `reference`, the image
+    // file's bytes as an ArrayBuffer or Blob); values: the registry's
+    // "regiongrowth" parameters. A newer abstract() call supersedes a running
+    // one at once: the older promise rejects with an Error whose
+    // `superseded` is true.
+    async abstract({ style = 'modal', values = {}, reference, onPicture, onProgress } = {}) {
+      const specs = (await ready).params;
+      const stages = specs.find((p) => p.name === 'preview-stages');
+      const v = Object.assign({}, values);
+      if (!('preview-stages' in v) && stages)
+        v['preview-stages'] = stages.interactiveDefault ?? stages.default;
+      const fields = { style, values: v };
+      const transfer = [];
+      if (reference != null) {
+        fields.reference = reference instanceof Blob ? await reference.arrayBuffer() : reference.slice(0);
+        transfer.push(fields.reference);
+      }
+      const p = call('abstract', fields, transfer);
+      abstractListeners.set(p.requestId, { onPicture, onProgress });
+      try {
+        const r = await p;
+        const image = new ImageData(new Uint8ClampedArray(r.pixels), r.width, r.height);
+        const stagesDone = r.report.stages || [];
+        safely(onPicture, {
+          stage: stagesDone.length || 1,
+          of: stagesDone.length || 1,
+          exact: true,
+          budget: Number(v['growth-budget'] || 0),
+          ms: stagesDone.length ? stagesDone.at(-1).ms : r.report.timings.abstract,
+          width: r.width,
+          height: r.height,
+          image,
+        });
+        return {
+          width: r.width,
+          height: r.height,
+          image,
+          png: new Blob([r.png], { type: 'image/png' }),
+          svg: r.svg,
+          report: r.report,
+          warning: r.warning,
+        };
+      } finally {
+        abstractListeners.delete(p.requestId);
+      }
     },
     // Stops the optimiser after its current slice; resolves when it has.
     async pause() {
