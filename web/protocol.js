@@ -31,7 +31,13 @@
 //                                                   optimiser runs again afterwards
 //                                                   (progress and frames follow)
 //   preset     {name}                               apply a named preset (Figure 9)
-//   segment    {}                                   segment + build the graph, then anneal
+//   segment    {}                                   segment + build the graph, then anneal;
+//                                                   with the regiongrowth segmenter and lane
+//                                                   workers the growth runs in the lanes
+//                                                   (reply `segmented` with lanes: N; the
+//                                                   requests that need the segmentation wait
+//                                                   for it; a newer segment or photo wins:
+//                                                   error with superseded: true)
 //   anneal     {}                                   start or resume the optimiser
 //   pause      {}                                   stop the optimiser after the current
 //                                                   slice; replies after a `progress`
@@ -101,7 +107,7 @@
 //                                                   turned by it; warning: one line
 //                                                   (malformed EXIF, ignored: the photo is
 //                                                   used as stored) or null
-//   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight}
+//   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight, lanes}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
 //                                                   the working size

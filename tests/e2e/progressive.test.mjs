@@ -102,11 +102,12 @@ test('progressive: the first picture of a 1024x680 photo under 1 s', async (t) =
 });
 
 test('progressive: the API calls onPicture per stage; the element draws each picture', async (t) => {
-  const { page, problems } = await openApp(t, '/embed-example.html');
+  // Served from the project root, so the element can take tests/data/small.png by URL.
+  const { page, problems } = await openApp(t, '/web/embed-example.html', { root });
   const small = readFileSync(path.join(root, 'tests/data/small.png')).toString('base64');
   const r = await page.evaluate(async (b64) => {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const { createWholetone } = await import('/lib/wholetone.mjs');
+    const { createWholetone } = await import('/web/lib/wholetone.mjs');
     const wt = createWholetone();
     await wt.load(bytes);
     const seen = [];
@@ -131,7 +132,7 @@ test('progressive: the API calls onPicture per stage; the element draws each pic
     );
     const done = new Promise((resolve) => el.addEventListener('wholetone-done', (e) => resolve(e.detail)));
     el.setAttribute('mode', 'abstract');
-    el.setAttribute('src', URL.createObjectURL(new Blob([bytes], { type: 'image/png' })));
+    el.setAttribute('src', '/tests/data/small.png');
     document.body.append(el);
     const detail = await done;
     const c = el.canvas;
