@@ -432,6 +432,7 @@ async function segment() {
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
   } catch (err) {
     if (isCancelled(err)) return;
+    if (err && err.superseded) return; // a newer segmentation (regiongrowth in lanes) took over
     showError(err);
     document.body.dataset.state = 'error';
   }
