@@ -410,7 +410,8 @@ async function segment() {
     drawMarks();
     applyBrushRadius();
     painter.setOverlaySize(r.workingWidth, r.workingHeight);
-    status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
+    const lanes = r.lanes > 1 ? `, grown in ${r.lanes} lanes` : '';
+    status(`${r.regions} regions (${r.ms.toFixed(0)} ms${lanes}; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
       pendingFixes.photo &&
