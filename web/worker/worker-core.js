@@ -173,6 +173,7 @@
           return;
         }
         segmentPending = gen; // requests that need the segmentation wait for it
+        const t0 = now();
         const values = {};
         for (const name of regionGrowthSegmentParams) values[name] = session.getParam(name);
         const photo = session.render('original');
@@ -199,7 +200,8 @@
               throw Object.assign(new Error('superseded by a newer segment request or photo'), {
                 superseded: true,
               });
-            finish(session.segmentFromLanes(results), lanes);
+            // ms: the whole segmentation, lanes included (the engine's is the merge and graph).
+            finish(Object.assign(session.segmentFromLanes(results), { ms: now() - t0 }), lanes);
             settleSegment(gen);
           })
           .catch((e) => {
