@@ -12,6 +12,7 @@
 #include "wholetone/abstract/session.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/json.h"
+#include "wholetone/threshold/session.h"
 
 using namespace wt;
 
@@ -140,4 +141,38 @@ TEST_CASE("progressive: bad stage settings get one-line errors", "[regiongrowth]
              CHECK(pic.image->width == 24);
            }).isOk());
   CHECK(calls == 4);
+}
+
+TEST_CASE("lanes: the regiongrowth segmenter from lanes grown elsewhere equals segment()",
+          "[regiongrowth][lanes][photos]") {
+  WT_REQUIRE_SHARED_DATA(dir);
+  ImageRGBA8 photo = smallPhoto(dir, "bsds_42049.jpg");
+  Session one;
+  REQUIRE(one.setImage(photo.pixels.data(), photo.pixels.size(), photo.width, photo.height).isOk());
+  REQUIRE(one.setParamText("method", "regiongrowth").isOk());
+  REQUIRE(one.segment().isOk());
+  for (int L : {1, 2, 5}) {
+    INFO("lanes " << L);
+    Session s;
+    REQUIRE(s.setImage(photo.pixels.data(), photo.pixels.size(), photo.width, photo.height).isOk());
+    REQUIRE(s.setParamText("method", "regiongrowth").isOk());
+    std::vector<GrownLane> lanes;
+    const AbstractStyle modal = AbstractStyle::Modal;
+    for (int l = 0; l < L; ++l) {
+      auto g = growAbstractionLane(s.working(), s.params(), l, L, nullptr, &modal);
+      REQUIRE(g.isOk());
+      lanes.push_back(g.take());
+    }
+    REQUIRE(s.segmentFromLanes(lanes).isOk());
+    CHECK(s.labels().labels == one.labels().labels);
+    CHECK(s.graph().numRegions == one.graph().numRegions);
+  }
+  // Another segmenter: refused, naming it.
+  Session other;
+  REQUIRE(
+      other.setImage(photo.pixels.data(), photo.pixels.size(), photo.width, photo.height).isOk());
+  std::vector<GrownLane> none;
+  auto e = other.segmentFromLanes(none);
+  REQUIRE_FALSE(e.isOk());
+  CHECK(e.message().find("regiongrowth") != std::string::npos);
 }
