@@ -739,3 +739,45 @@ test("worker: --method regiongrowth segments in the lane workers too, with segme
   assert.equal(r2.lanes, 1);
   assert.equal(r2.regions, pr.regions);
 });
+
+test('worker: a lane worker that dies during a refinement: the stage grows here, the run goes on', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let calls = 0;
+  const lanes = {
+    count: 2,
+    run(request, onProgress) {
+      ++calls;
+      // The first lane request (stage 2's) dies, as a crashed lane worker does.
+      if (calls === 1)
+        return Promise.reject(Object.assign(new Error('lane worker died'), { laneWorkerFailed: true }));
+      return new Promise((resolve, reject) =>
+        createLaneCore(M, (m) => {
+          if (m.type === 'progress') onProgress(m.done, m.total);
+          else if (m.type === 'lane') resolve(m.result);
+          else reject(new Error(m.message));
+        }).handle(Object.assign({ id: 1 }, request)),
+      );
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => setTimeout(fn, 0),
+    frameMs: 0,
+    lanes,
+  });
+  core.handle(Protocol.request('load', 1, { bytes: new Uint8Array(small).buffer }));
+  core.handle(Protocol.request('abstract', 2, { style: 'modal', values: { 'preview-stages': 3 } }));
+  for (let i = 0; i < 400 && !out.some((m) => m.id === 2); ++i) await new Promise((r) => setTimeout(r, 5));
+  const r = out.find((m) => m.id === 2);
+  assert.equal(r.type, 'abstracted', r.message);
+  const pics = out.filter((m) => m.type === 'abstractPicture' && m.request === 2);
+  assert.deepEqual(
+    pics.map((m) => m.stage),
+    [1, 2, 3],
+  );
+  assert.ok(
+    pics.every((m) => m.lanes === 1),
+    'stage 2 fell back to this worker, and one lane from then on',
+  );
+  assert.deepEqual(new Uint8Array(r.pixels), M.abstract(small, 'modal', {}).pixels);
+});
