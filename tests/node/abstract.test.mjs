@@ -781,3 +781,51 @@ test('worker: a lane worker that dies during a refinement: the stage grows here,
   );
   assert.deepEqual(new Uint8Array(r.pixels), M.abstract(small, 'modal', {}).pixels);
 });
+
+test('CLI: --preview writes the first picture, -o stays the exact one, stages in --json (native and wasm)', () => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'wt-preview-'));
+  try {
+    const photo = path.join(fixtures, 'small.png');
+    for (const kind of ['native', 'wasm']) {
+      const plain = path.join(dir, `${kind}-plain.png`),
+        out = path.join(dir, `${kind}-out.png`),
+        pre = path.join(dir, `${kind}-preview.png`);
+      let r = runCli(kind, ['abstract', photo, '-o', plain]);
+      assert.equal(r.status, 0, String(r.stderr));
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview', pre, '--json']);
+      assert.equal(r.status, 0, String(r.stderr));
+      assert.ok(
+        readFileSync(out).equals(readFileSync(plain)),
+        `${kind}: -o is the exact picture, byte for byte`,
+      );
+      const p = decodePng(readFileSync(pre));
+      assert.deepEqual([p.width, p.height], [64, 43]);
+      const j = JSON.parse(r.stdout.toString());
+      assert.deepEqual(
+        j.stages.map((s) => [s.stage, s.of, s.exact]),
+        [
+          [1, 4, false],
+          [2, 4, false],
+          [3, 4, false],
+          [4, 4, true],
+        ],
+      );
+      assert.equal(j.timings.stages.length, 4);
+      assert.equal(j.timings.stagesCpu.length, 4);
+      // The preview file is stage 1's picture.
+      const pics = [];
+      M.abstract(readFileSync(photo), 'modal', { 'preview-stages': 3 }, undefined, undefined, (x) =>
+        pics.push(x),
+      );
+      assert.deepEqual(rgba(p), pics[0].pixels, `${kind}: --preview holds stage 1`);
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview-stages', '9']);
+      assert.equal(r.status, 2);
+      assert.match(String(r.stderr), /preview-stages/);
+      assert.equal(String(r.stderr).trim().split('\n').length, 1, 'one line');
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview', '']);
+      assert.equal(r.status, 2);
+    }
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
