@@ -175,3 +175,37 @@ test('progressive: the API calls onPicture per stage; the element draws each pic
   assert.deepEqual(Uint8Array.from(r.px), M.abstract(smallBytes, 'modal', {}).pixels);
   assert.deepEqual(problems, []);
 });
+
+test("lanes: --method regiongrowth as the segmenter grows in the lane workers, with the CLI's regions", async (t) => {
+  const { page, problems } = await openApp(t);
+  await page.waitForSelector('[data-param="method"]');
+  await page.setInputFiles('#file', path.join(root, 'tests/data/small.png'));
+  await page.waitForFunction(() => document.getElementById('view').width === 64);
+  await page.waitForSelector('body[data-state="done"]', { timeout: 60000 });
+  const before = Number(await page.getAttribute('body', 'data-segmentations'));
+  await page.selectOption('[data-param="method"] select', 'regiongrowth');
+  await page.waitForFunction(
+    (b) => Number(document.body.dataset.segmentations) > b && document.body.dataset.state === 'done',
+    before,
+    { timeout: 60000 },
+  );
+  const lanes = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
+  const used = Number(await page.getAttribute('body', 'data-segment-lanes'));
+  t.diagnostic(`regiongrowth segmentation grown in ${used} lanes (${lanes} cores)`);
+  if (lanes > 1) assert.equal(used, lanes);
+  const dir = mkdtempSync(path.join(tmpdir(), 'wt-rg-'));
+  t.after(() => rmSync(dir, { recursive: true, force: true }));
+  const r = runCli('native', [
+    'segment',
+    path.join(root, 'tests/data/small.png'),
+    '--method',
+    'regiongrowth',
+    '-o',
+    path.join(dir, 'l.png'),
+    '--json',
+  ]);
+  assert.equal(r.status, 0, String(r.stderr));
+  const regions = JSON.parse(r.stdout.toString()).regions;
+  assert.equal(Number(await page.getAttribute('body', 'data-regions')), regions);
+  assert.deepEqual(problems, []);
+});

@@ -411,6 +411,7 @@ async function segment() {
     applyBrushRadius();
     painter.setOverlaySize(r.workingWidth, r.workingHeight);
     const lanes = r.lanes > 1 ? `, grown in ${r.lanes} lanes` : '';
+    document.body.dataset.segmentLanes = String(r.lanes || 1);
     status(`${r.regions} regions (${r.ms.toFixed(0)} ms${lanes}; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
