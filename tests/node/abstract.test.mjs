@@ -483,6 +483,15 @@ test('abstract: onPicture gets every stage in order, the last the exact picture'
   assert.deepEqual(Buffer.from(r.png), Buffer.from(exact.png), 'byte-identical PNG');
   assert.equal(r.report.stages.length, 4);
   assert.equal(r.report.stages[3].equalPixels, 1);
+  // 2 and 5 lanes (growth-threads; wasm runs them one after another): the same stages' last picture.
+  for (const lanes of [2, 5]) {
+    const got = [];
+    M.abstract(small, 'rdp', { 'preview-stages': 3, 'growth-threads': lanes }, undefined, undefined, (p) =>
+      got.push(p),
+    );
+    assert.equal(got.length, 4);
+    assert.deepEqual(got[3].pixels, M.abstract(small, 'rdp', {}).pixels, `${lanes} lanes: exact`);
+  }
   assert.throws(
     () => M.abstract(small, 'modal', { 'preview-stages': 4 }),
     (e) => e instanceof Error && /preview-stages/.test(e.message) && !e.message.includes('\n'),
