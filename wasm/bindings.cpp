@@ -25,6 +25,7 @@
 #include "wholetone/core/json.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/version.h"
+#include "wholetone/imgproc/resize.h"
 #include "wholetone/threshold/session.h"
 
 using emscripten::val;
@@ -435,6 +436,31 @@ wt::GrowthProgress progressFromJs(const val& fn, const std::string& what) {
   return nullptr;
 }
 
+// A stage picture to JS (progressive abstraction, abstraction.h): {stage
+// (1-based), of, exact, budget, workWidth, workHeight, seeds, pixelsVisited,
+// ms, width, height, pixels}.
+val stageToJs(const wt::StagePicture& p, const wt::ImageRGBA8& img) {
+  val o = imageToJs(img);
+  o.set("stage", p.stage + 1);
+  o.set("of", p.stages);
+  o.set("exact", p.exact);
+  o.set("budget", double(p.budget));
+  o.set("workWidth", p.workWidth);
+  o.set("workHeight", p.workHeight);
+  o.set("seeds", p.seeds);
+  o.set("pixelsVisited", double(p.pixelsVisited));
+  o.set("ms", p.ms);
+  return o;
+}
+
+wt::PictureCallback pictureFromJs(const val& fn, const std::string& what) {
+  if (fn.typeOf().as<std::string>() == "function")
+    return [&fn](const wt::StagePicture& p) { fn(stageToJs(p, *p.image)); };
+  if (!fn.isUndefined() && !fn.isNull())
+    throwJsError(what + ": the picture callback must be a function");
+  return nullptr;
+}
+
 val abstractLaneFree(const val& photo, const val& style, const val& values, const val& lane,
                      const val& lanes, const val& onProgress) {
   return guarded([&] {
@@ -450,14 +476,17 @@ val abstractLaneFree(const val& photo, const val& style, const val& values, cons
 // Runs the abstraction (here, or from lanes grown elsewhere) and returns
 // {width, height, pixels, png, svg, report}.
 val runAbstraction(wt::AbstractSession& a, const val& onProgress,
-                   const val& laneResults = val::undefined()) {
+                   const val& laneResults = val::undefined(),
+                   const val& onPicture = val::undefined()) {
   if (!a.hasImage()) throwJsError("no photo loaded");
   if (a.style() == wt::AbstractStyle::Palette && !a.hasReference())
     throwJsError("the palette style needs a reference image");
   if (laneResults.isUndefined()) {
     // Growth progress to JS (regions grown, of all), from inside the one
     // call: the worker posts it to the page while the call goes on.
-    throwIfError(a.run(progressFromJs(onProgress, "abstract")));
+    // Pictures of the progressive stages, from inside the same call.
+    throwIfError(
+        a.run(progressFromJs(onProgress, "abstract"), pictureFromJs(onPicture, "abstract")));
   } else {
     if (!val::global("Array").call<bool>("isArray", laneResults))
       throwJsError("abstractFromLanes: lanes must be an array of lane results");
@@ -491,11 +520,11 @@ val runAbstraction(wt::AbstractSession& a, const val& onProgress,
 }
 
 val abstractFree(const val& photo, const val& style, const val& values, const val& reference,
-                 const val& onProgress) {
+                 const val& onProgress, const val& onPicture) {
   return guarded([&] {
     wt::AbstractSession a;
     setUpAbstraction(a, photo, style, values, reference);
-    return runAbstraction(a, onProgress);
+    return runAbstraction(a, onProgress, val::undefined(), onPicture);
   });
 }
 
@@ -580,6 +609,34 @@ class SessionJs {
       o.set("ms", s_.segmentMs());
       return o;
     });
+  }
+  // The regiongrowth segmenter with its region growth done in the page's
+  // lane workers (Module.abstractLane of the working copy, style modal, with
+  // the session's regiongrowth values): Session::segmentFromLanes, the same
+  // segmentation as segment(). canSegmentFromLanes: the method is
+  // regiongrowth, no label map is given and the working copy is current.
+  val segmentFromLanes(const val& laneResults) {
+    return guarded([&] {
+      if (!val::global("Array").call<bool>("isArray", laneResults))
+        throwJsError("segmentFromLanes: lanes must be an array of lane results");
+      std::vector<wt::GrownLane> lanes;
+      const int n = laneResults["length"].as<int>();
+      for (int i = 0; i < n; ++i) lanes.push_back(laneFromJs(laneResults[i]));
+      throwIfError(s_.segmentFromLanes(lanes));
+      val o = val::object();
+      o.set("regions", s_.graph().numRegions);
+      o.set("edges", int(s_.graph().edges.size()));
+      o.set("ms", s_.segmentMs());
+      return o;
+    });
+  }
+  bool canSegmentFromLanes() const {
+    if (!s_.hasImage() || s_.params().getChoice("method") != "regiongrowth" || s_.hasGivenLabels())
+      return false;
+    int w = 0, h = 0;
+    wt::workingSize(s_.photo().width, s_.photo().height, int64_t(s_.params().get("working-pixels")),
+                    w, h);
+    return w == s_.working().width && h == s_.working().height;
   }
   bool isSegmented() const { return s_.isSegmented(); }
   // The photo's size (every coordinate is the photo's) and the working
@@ -710,6 +767,45 @@ class SessionJs {
                            const val& onProgress) {
     return abstractOfPhoto(style, values, reference, onProgress, val::undefined());
   }
+  // Preview stage `stage` (0-based) of the progressive abstraction of the
+  // current photo (AbstractSession::preview: the budget is the engine's own)
+  // as {stage, of, exact, budget, ..., width, height, pixels}: only the
+  // picture (no PNG, no report), so the first one comes soonest.
+  val abstractPreview(const val& style, const val& values, const val& reference, int stage) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      wt::AbstractSession a;
+      setUpAbstraction(a, val::undefined(), style, values, reference);
+      if (a.style() == wt::AbstractStyle::Palette && !a.hasReference())
+        throwJsError("the palette style needs a reference image");
+      throwIfError(a.setWorkingCopy(s_.working(), s_.photo().width, s_.photo().height));
+      wt::StagePicture rec;
+      auto img = a.preview(stage, &rec);
+      throwIfError(img.status());
+      return stageToJs(rec, img.value());
+    });
+  }
+  // The growth budget of preview stage `stage` (0-based) of the progressive
+  // abstraction of the current photo with these values (abstraction.h
+  // previewBudget; the first stage's depends on the seeds, placed here).
+  // The worker grows each stage as an abstraction with that budget (in its
+  // lane workers), which gives previewAbstraction's picture.
+  double abstractStageBudget(const val& values, int stage) {
+    return guarded([&] {
+      if (!s_.hasImage()) throwJsError("no photo loaded");
+      wt::AbstractSession a;
+      setUpAbstraction(a, val::undefined(), val::undefined(), values, val::undefined());
+      const int n = wt::previewStageCount(a.params());
+      if (stage < 0 || stage >= n)
+        throwJsError("preview stage " + std::to_string(stage + 1) + " is not in [1, " +
+                     std::to_string(n) + "] (preview-stages " + std::to_string(n) + ")");
+      const wt::ImageRGBA8& w = s_.working();
+      auto seeds = wt::placeSeeds(wt::toLab(w), wt::seedParamsFrom(a.params()));
+      throwIfError(seeds.status());
+      return double(
+          wt::previewBudget(a.params(), stage, w.width, w.height, int(seeds.value().seeds.size())));
+    });
+  }
 
   // ---- fix lists and given labels (threshold/fixes.h, session.h) ----
   // A fix list (JSON text, or the same as a JS value: an array or {fixes})
@@ -824,6 +920,8 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("applyPreset", &SessionJs::applyPreset)
       .function("segment", &SessionJs::segment)
       .function("isSegmented", &SessionJs::isSegmented)
+      .function("segmentFromLanes", &SessionJs::segmentFromLanes)
+      .function("canSegmentFromLanes", &SessionJs::canSegmentFromLanes)
       .function("width", &SessionJs::width)
       .function("height", &SessionJs::height)
       .function("workingWidth", &SessionJs::workingWidth)
@@ -845,6 +943,8 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("exportAbstraction", &SessionJs::exportAbstraction)
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)
+      .function("abstractStageBudget", &SessionJs::abstractStageBudget)
+      .function("abstractPreview", &SessionJs::abstractPreview)
       .function("abstractFromLanes", &SessionJs::abstractFromLanes)
       .function("setFixes", &SessionJs::setFixes)
       .function("useLabels", &SessionJs::useLabels)

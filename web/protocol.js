@@ -31,7 +31,13 @@
 //                                                   optimiser runs again afterwards
 //                                                   (progress and frames follow)
 //   preset     {name}                               apply a named preset (Figure 9)
-//   segment    {}                                   segment + build the graph, then anneal
+//   segment    {}                                   segment + build the graph, then anneal;
+//                                                   with the regiongrowth segmenter and lane
+//                                                   workers the growth runs in the lanes
+//                                                   (reply `segmented` with lanes: N; the
+//                                                   requests that need the segmentation wait
+//                                                   for it; a newer segment or photo wins:
+//                                                   error with superseded: true)
 //   anneal     {}                                   start or resume the optimiser
 //   pause      {}                                   stop the optimiser after the current
 //                                                   slice; replies after a `progress`
@@ -55,10 +61,17 @@
 //                                                   for the palette style. The worker grows
 //                                                   the regions in lane workers (one per
 //                                                   core; not when values set growth-
-//                                                   threads) or in one blocking call;
-//                                                   the page cancels it by
-//                                                   replacing the worker. The session is
-//                                                   unchanged. report.lanes: lanes used.
+//                                                   threads) or here, one call per stage:
+//                                                   "preview-stages" previews
+//                                                   (abstractPicture events), then the
+//                                                   exact picture (the reply). A newer
+//                                                   abstract request supersedes a running
+//                                                   one at once (its reply: an error with
+//                                                   superseded: true). Cancel replaces the
+//                                                   worker. The session is unchanged.
+//                                                   report.lanes: lanes used;
+//                                                   report.stages: [{stage, of, exact,
+//                                                   budget, ms, seeds, pixelsVisited, lanes}].
 //   setFeatures {values: ArrayBuffer (Int32), width, height}  high-level feature map
 //                                                   (paper section 2; negative = none);
 //                                                   takes effect at the next segment
@@ -94,7 +107,7 @@
 //                                                   turned by it; warning: one line
 //                                                   (malformed EXIF, ignored: the photo is
 //                                                   used as stored) or null
-//   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight}
+//   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight, lanes}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
 //                                                   the working size
@@ -115,9 +128,23 @@
 //                                                   decoding warning, or null
 //   abstractProgress {request, done, total}         id 0, during an `abstract` request
 //                                                   (request = its id): regions grown so
-//                                                   far of all, at most every 100 ms
+//                                                   far of all in the current stage, at
+//                                                   most every 100 ms
+//   abstractPicture {request, stage, of, exact: false, budget, ms, width, height,
+//                    pixels, seeds, pixelsVisited, lanes}
+//                                                   id 0: progressive abstraction (issue
+//                                                   16), preview `stage` of `of` (RGBA of
+//                                                   the working size), before the exact
+//                                                   picture (stage `of`), which is the
+//                                                   `abstracted` reply (report.stages:
+//                                                   every stage's record). Events of one
+//                                                   request come in stage order, before
+//                                                   its reply
 //   ok         {}                                   a request that has no other reply
-//   error      {message, fatal}                     the request failed; nothing changed.
+//   error      {message, fatal, superseded?}        the request failed; nothing changed.
+//                                                   superseded: an `abstract` request
+//                                                   replaced by a newer one (which
+//                                                   starts from its first stage at once).
 //                                                   fatal: the engine trapped and the page
 //                                                   must replace the worker (state is kept
 //                                                   by the page and restored)
@@ -158,6 +185,7 @@
       'error',
       'abstracted',
       'abstractProgress',
+      'abstractPicture',
       'features',
       'snapshot',
       'restored',

@@ -460,3 +460,381 @@ test('abstract: Module.abstractLane + Session.abstractFromLanes = Module.abstrac
   assert.throws(() => M.abstractLane(small, 'modal', { hops: 0 }, 0, 2), /hops/);
   s.delete();
 });
+
+// ---- progressive abstraction (issue 16) -------------------------------------------------
+
+test('abstract: onPicture gets every stage in order, the last the exact picture', () => {
+  const exact = M.abstract(small, 'modal', {});
+  const seen = [];
+  const r = M.abstract(small, 'modal', { 'preview-stages': 3 }, undefined, undefined, (p) => seen.push(p));
+  assert.deepEqual(
+    seen.map((p) => [p.stage, p.of, p.exact]),
+    [
+      [1, 4, false],
+      [2, 4, false],
+      [3, 4, false],
+      [4, 4, true],
+    ],
+  );
+  for (const p of seen) assert.equal(p.pixels.length, 64 * 43 * 4);
+  assert.ok(seen[0].budget < seen[1].budget && seen[1].budget < seen[2].budget, 'each stage more work');
+  assert.deepEqual(seen[3].pixels, exact.pixels, 'the last picture is the exact one');
+  assert.deepEqual(r.pixels, exact.pixels);
+  assert.deepEqual(Buffer.from(r.png), Buffer.from(exact.png), 'byte-identical PNG');
+  assert.equal(r.report.stages.length, 4);
+  assert.equal(r.report.stages[3].equalPixels, 1);
+  // 2 and 5 lanes (growth-threads; wasm runs them one after another): the same stages' last picture.
+  for (const lanes of [2, 5]) {
+    const got = [];
+    M.abstract(small, 'rdp', { 'preview-stages': 3, 'growth-threads': lanes }, undefined, undefined, (p) =>
+      got.push(p),
+    );
+    assert.equal(got.length, 4);
+    assert.deepEqual(got[3].pixels, M.abstract(small, 'rdp', {}).pixels, `${lanes} lanes: exact`);
+  }
+  assert.throws(
+    () => M.abstract(small, 'modal', { 'preview-stages': 4 }),
+    (e) => e instanceof Error && /preview-stages/.test(e.message) && !e.message.includes('\n'),
+  );
+  assert.throws(
+    () => M.abstract(small, 'modal', { 'preview-stages': 1 }, undefined, undefined, 7),
+    (e) => e instanceof Error && /picture callback must be a function/.test(e.message),
+  );
+});
+
+function manualWorker(extraEnv) {
+  const out = [];
+  const tasks = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => tasks.push(fn),
+    frameMs: 0,
+    ...extraEnv,
+  });
+  let id = 1;
+  const req = (type, fields) => {
+    const n = id++;
+    core.handle(Protocol.request(type, n, fields));
+    return n;
+  };
+  const drain = () => {
+    while (tasks.length) tasks.shift()();
+  };
+  return { out, req, drain, tasks };
+}
+
+test('worker: progressive pictures come in order, then the exact reply; a new request restarts', () => {
+  const { out, req, drain } = manualWorker();
+  req('load', { bytes: new Uint8Array(small).buffer });
+  const exact = M.abstract(small, 'bw', {});
+  let before = out.length;
+  const a = req('abstract', { style: 'bw', values: { 'preview-stages': 3 } });
+  // The first picture is there before the handler returns.
+  assert.ok(out.slice(before).some((m) => m.type === 'abstractPicture' && m.request === a && m.stage === 1));
+  drain();
+  const mine = out.slice(before).filter((m) => m.request === a || m.id === a);
+  const kinds = mine.map((m) =>
+    m.type === 'abstractPicture' ? `p${m.stage}` : m.type === 'abstracted' ? 'x' : m.type,
+  );
+  const pics = kinds.filter((k) => k !== 'abstractProgress');
+  assert.deepEqual(pics, ['p1', 'p2', 'p3', 'x'], kinds.join(' '));
+  // Progress of each stage ends before that stage's picture.
+  const last = mine.at(-1);
+  assert.equal(last.type, 'abstracted');
+  assert.deepEqual(new Uint8Array(last.pixels), exact.pixels, 'exact byte for byte');
+  assert.deepEqual(
+    last.report.stages.map((s) => [s.stage, s.of, s.exact]),
+    [
+      [1, 4, false],
+      [2, 4, false],
+      [3, 4, false],
+      [4, 4, true],
+    ],
+  );
+  for (const m of mine.filter((m) => m.type === 'abstractPicture')) {
+    assert.equal(m.id, 0);
+    assert.equal(m.pixels.byteLength, 64 * 43 * 4);
+  }
+  // A change after the first picture: the running request is superseded at
+  // once and the new one starts from stage 1.
+  before = out.length;
+  const b = req('abstract', { style: 'modal', values: { 'preview-stages': 2 } });
+  const c = req('abstract', { style: 'modal', values: { 'preview-stages': 2, hops: 8 } });
+  const sup = out.find((m) => m.id === b);
+  assert.equal(sup.type, 'error');
+  assert.equal(sup.superseded, true);
+  assert.match(sup.message, /superseded/);
+  drain();
+  const after = out.slice(before);
+  assert.ok(!after.some((m) => m.request === b && out.indexOf(m) > out.indexOf(sup)), 'nothing more of b');
+  const cPics = after.filter((m) => m.request === c && m.type === 'abstractPicture').map((m) => m.stage);
+  assert.deepEqual(cPics, [1, 2]);
+  const cr = after.find((m) => m.id === c);
+  assert.equal(cr.type, 'abstracted');
+  assert.deepEqual(new Uint8Array(cr.pixels), M.abstract(small, 'modal', { hops: 8 }).pixels);
+  // Out of range: the one-line error, and nothing running is superseded by it.
+  const d = req('abstract', { style: 'modal', values: { 'preview-stages': 9 } });
+  const de = out.find((m) => m.id === d);
+  assert.equal(de.type, 'error');
+  assert.match(de.message, /preview-stages/);
+  assert.ok(!de.message.includes('\n'));
+});
+
+test('worker: a storm of 50 changes leaves one run going and memory flat', () => {
+  const { out, req, drain, tasks } = manualWorker();
+  req('load', { bytes: new Uint8Array(small).buffer });
+  // Warm up once, then measure the wasm heap across the storm.
+  req('abstract', { style: 'modal', values: { 'preview-stages': 3 } });
+  drain();
+  const heap0 = M.HEAPU8.length;
+  const ids = [];
+  for (let i = 0; i < 50; ++i) {
+    ids.push(req('abstract', { style: 'modal', values: { 'preview-stages': 3, 'growth-k': 50 + i } }));
+    if (i % 3 === 0 && tasks.length) tasks.shift()(); // some stages run in between
+  }
+  drain();
+  const replies = ids.map((id) => out.find((m) => m.id === id));
+  assert.equal(replies.filter((m) => m.type === 'abstracted').length, 1, 'one run finished');
+  assert.equal(replies.at(-1).type, 'abstracted');
+  assert.ok(replies.slice(0, -1).every((m) => m.type === 'error' && m.superseded));
+  assert.equal(tasks.length, 0, 'nothing left running');
+  assert.ok(M.HEAPU8.length <= heap0 * 1.25 + (1 << 24), `heap ${heap0} -> ${M.HEAPU8.length}`);
+});
+
+test('worker: lanes grow every stage; a superseded run stops its lane workers', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let hold = null;
+  let cancels = 0;
+  const lanes = {
+    count: 2,
+    cancel() {
+      ++cancels;
+    },
+    run(request, onProgress) {
+      return new Promise((resolve, reject) => {
+        const go = () =>
+          createLaneCore(M, (m) => {
+            if (m.type === 'progress') onProgress(m.done, m.total);
+            else if (m.type === 'lane') resolve(m.result);
+            else reject(new Error(m.message));
+          }).handle(Object.assign({ id: 1 }, request));
+        if (hold) hold.push(go);
+        else go();
+      });
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => setTimeout(fn, 0),
+    frameMs: 0,
+    lanes,
+  });
+  let id = 1;
+  const ask = async (type, fields) => {
+    const n = id++;
+    core.handle(Protocol.request(type, n, fields));
+    for (let i = 0; i < 400 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));
+    return out.find((m) => m.id === n);
+  };
+  await ask('load', { bytes: new Uint8Array(small).buffer });
+  const r = await ask('abstract', { style: 'rdp', values: { 'preview-stages': 2 } });
+  assert.equal(r.type, 'abstracted', r.message);
+  assert.equal(r.report.lanes, 2);
+  assert.deepEqual(new Uint8Array(r.pixels), M.abstract(small, 'rdp', {}).pixels);
+  const pics = out.filter((m) => m.type === 'abstractPicture' && m.request === r.id);
+  assert.deepEqual(
+    pics.map((m) => [m.stage, m.lanes]),
+    [
+      [1, 1], // the first preview grows in the worker itself, while the lanes start
+      [2, 2],
+    ],
+  );
+  // The preview grown in lanes is the one-lane preview (same budget, same picture).
+  const one = [];
+  M.abstract(small, 'rdp', { 'preview-stages': 2 }, undefined, undefined, (p) => one.push(p));
+  assert.deepEqual(new Uint8Array(pics[1].pixels), one[1].pixels);
+  // Supersede while the lanes hold the first stage: cancel() is called.
+  hold = [];
+  const n = id++;
+  core.handle(Protocol.request('abstract', n, { style: 'modal', values: { 'preview-stages': 2 } }));
+  const r2 = await ask('abstract', { style: 'modal', values: { 'preview-stages': 0 } });
+  assert.ok(cancels >= 1);
+  assert.equal(out.find((m) => m.id === n).superseded, true);
+  const held = hold;
+  hold = null;
+  held.forEach((go) => go()); // the old lanes' late results are ignored
+  // r2's own lanes were held too: release them and wait for its reply.
+  for (let i = 0; i < 400 && !(r2 && r2.type) && !out.some((m) => m.id === n + 1); ++i)
+    await new Promise((res) => setTimeout(res, 5));
+  const final = out.find((m) => m.id === n + 1);
+  assert.equal(final.type, 'abstracted', final.message);
+  assert.ok(!out.some((m) => m.type === 'abstractPicture' && m.request === n && m.stage > 1));
+});
+
+test("worker: --method regiongrowth segments in the lane workers too, with segment()'s result", async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let laneCalls = 0;
+  let fail = false;
+  const lanes = {
+    count: 2,
+    run(request, onProgress) {
+      ++laneCalls;
+      if (fail)
+        return Promise.reject(Object.assign(new Error('no lane workers'), { laneWorkerFailed: true }));
+      return new Promise((resolve, reject) =>
+        setTimeout(
+          () =>
+            createLaneCore(M, (m) => {
+              if (m.type === 'progress') onProgress(m.done, m.total);
+              else if (m.type === 'lane') resolve(m.result);
+              else reject(new Error(m.message));
+            }).handle(Object.assign({ id: 1 }, request)),
+          1,
+        ),
+      );
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: () => {},
+    frameMs: 0,
+    lanes,
+  });
+  const plainOut = [];
+  const plain = createWorkerCore(M, (msg) => plainOut.push(msg), Protocol, {
+    schedule: () => {},
+    frameMs: 0,
+  });
+  let id = 1;
+  const wait = async (n) => {
+    for (let i = 0; i < 400 && !out.some((m) => m.id === n); ++i) await new Promise((r) => setTimeout(r, 5));
+    return out.find((m) => m.id === n);
+  };
+  const photo = new Uint8Array(small);
+  for (const [c, list] of [
+    [core, out],
+    [plain, plainOut],
+  ]) {
+    c.handle(Protocol.request('load', id++, { bytes: photo.slice().buffer }));
+    c.handle(Protocol.request('setParams', id++, { values: { method: 'regiongrowth', hops: 6 } }));
+    assert.ok(!list.some((m) => m.type === 'error'), JSON.stringify(list.find((m) => m.type === 'error')));
+  }
+  const s = id++;
+  core.handle(Protocol.request('segment', s, {}));
+  // A request that needs the segmentation waits for it, then runs.
+  const v = id++;
+  core.handle(Protocol.request('view', v, { view: 'segments' }));
+  assert.ok(!out.some((m) => m.id === v), 'the view waits for the segmentation');
+  const r = await wait(s);
+  assert.equal(r.type, 'segmented', r.message);
+  assert.equal(r.lanes, 2);
+  assert.ok(laneCalls >= 2);
+  plain.handle(Protocol.request('segment', id++, {}));
+  const pr = plainOut.find((m) => m.type === 'segmented');
+  assert.equal(r.regions, pr.regions);
+  assert.equal(r.edges, pr.edges);
+  const frame = await wait(v);
+  assert.equal(frame.type, 'frame');
+  assert.deepEqual(
+    new Uint8Array(core.session.render('segments')),
+    new Uint8Array(plain.session.render('segments')),
+    'the same segmentation, pixel for pixel',
+  );
+  // Lane workers that fail: the worker segments itself.
+  fail = true;
+  const s2 = id++;
+  core.handle(Protocol.request('segment', s2, {}));
+  const r2 = await wait(s2);
+  assert.equal(r2.type, 'segmented', r2.message);
+  assert.equal(r2.lanes, 1);
+  assert.equal(r2.regions, pr.regions);
+});
+
+test('worker: a lane worker that dies during a refinement: the stage grows here, the run goes on', async () => {
+  const { createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
+  let calls = 0;
+  const lanes = {
+    count: 2,
+    run(request, onProgress) {
+      ++calls;
+      // The first lane request (stage 2's) dies, as a crashed lane worker does.
+      if (calls === 1)
+        return Promise.reject(Object.assign(new Error('lane worker died'), { laneWorkerFailed: true }));
+      return new Promise((resolve, reject) =>
+        createLaneCore(M, (m) => {
+          if (m.type === 'progress') onProgress(m.done, m.total);
+          else if (m.type === 'lane') resolve(m.result);
+          else reject(new Error(m.message));
+        }).handle(Object.assign({ id: 1 }, request)),
+      );
+    },
+  };
+  const out = [];
+  const core = createWorkerCore(M, (msg) => out.push(msg), Protocol, {
+    schedule: (fn) => setTimeout(fn, 0),
+    frameMs: 0,
+    lanes,
+  });
+  core.handle(Protocol.request('load', 1, { bytes: new Uint8Array(small).buffer }));
+  core.handle(Protocol.request('abstract', 2, { style: 'modal', values: { 'preview-stages': 3 } }));
+  for (let i = 0; i < 400 && !out.some((m) => m.id === 2); ++i) await new Promise((r) => setTimeout(r, 5));
+  const r = out.find((m) => m.id === 2);
+  assert.equal(r.type, 'abstracted', r.message);
+  const pics = out.filter((m) => m.type === 'abstractPicture' && m.request === 2);
+  assert.deepEqual(
+    pics.map((m) => m.stage),
+    [1, 2, 3],
+  );
+  assert.ok(
+    pics.every((m) => m.lanes === 1),
+    'stage 2 fell back to this worker, and one lane from then on',
+  );
+  assert.deepEqual(new Uint8Array(r.pixels), M.abstract(small, 'modal', {}).pixels);
+});
+
+test('CLI: --preview writes the first picture, -o stays the exact one, stages in --json (native and wasm)', () => {
+  const dir = mkdtempSync(path.join(tmpdir(), 'wt-preview-'));
+  try {
+    const photo = path.join(fixtures, 'small.png');
+    for (const kind of ['native', 'wasm']) {
+      const plain = path.join(dir, `${kind}-plain.png`),
+        out = path.join(dir, `${kind}-out.png`),
+        pre = path.join(dir, `${kind}-preview.png`);
+      let r = runCli(kind, ['abstract', photo, '-o', plain]);
+      assert.equal(r.status, 0, String(r.stderr));
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview', pre, '--json']);
+      assert.equal(r.status, 0, String(r.stderr));
+      assert.ok(
+        readFileSync(out).equals(readFileSync(plain)),
+        `${kind}: -o is the exact picture, byte for byte`,
+      );
+      const p = decodePng(readFileSync(pre));
+      assert.deepEqual([p.width, p.height], [64, 43]);
+      const j = JSON.parse(r.stdout.toString());
+      assert.deepEqual(
+        j.stages.map((s) => [s.stage, s.of, s.exact]),
+        [
+          [1, 4, false],
+          [2, 4, false],
+          [3, 4, false],
+          [4, 4, true],
+        ],
+      );
+      assert.equal(j.timings.stages.length, 4);
+      assert.equal(j.timings.stagesCpu.length, 4);
+      // The preview file is stage 1's picture.
+      const pics = [];
+      M.abstract(readFileSync(photo), 'modal', { 'preview-stages': 3 }, undefined, undefined, (x) =>
+        pics.push(x),
+      );
+      assert.deepEqual(rgba(p), pics[0].pixels, `${kind}: --preview holds stage 1`);
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview-stages', '9']);
+      assert.equal(r.status, 2);
+      assert.match(String(r.stderr), /preview-stages/);
+      assert.equal(String(r.stderr).trim().split('\n').length, 1, 'one line');
+      r = runCli(kind, ['abstract', photo, '-o', out, '--preview', '']);
+      assert.equal(r.status, 2);
+    }
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});

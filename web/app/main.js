@@ -112,6 +112,8 @@ const engine = createEngineClient({
   onFrame: drawFrame,
   onAbstractProgress: (msg) =>
     document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
+  onAbstractPicture: (msg) =>
+    document.dispatchEvent(new CustomEvent('wholetone:abstract-picture', { detail: msg })),
   onError: (err) => showError(`The optimiser stopped: ${err.message}`),
   onCrash: (err) => {
     if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);
@@ -408,7 +410,9 @@ async function segment() {
     drawMarks();
     applyBrushRadius();
     painter.setOverlaySize(r.workingWidth, r.workingHeight);
-    status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
+    const lanes = r.lanes > 1 ? `, grown in ${r.lanes} lanes` : '';
+    document.body.dataset.segmentLanes = String(r.lanes || 1);
+    status(`${r.regions} regions (${r.ms.toFixed(0)} ms${lanes}; ${sizeText()}). Optimising…`);
     if (
       pendingFixes &&
       pendingFixes.photo &&
@@ -430,6 +434,7 @@ async function segment() {
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
   } catch (err) {
     if (isCancelled(err)) return;
+    if (err && err.superseded) return; // a newer segmentation (regiongrowth in lanes) took over
     showError(err);
     document.body.dataset.state = 'error';
   }

@@ -150,12 +150,82 @@
         send('ok', msg.id);
         if (session.isSegmented()) start();
       },
+      // With --method regiongrowth and lane workers, the region growth runs
+      // in the lanes (as an abstraction's does; Session.segmentFromLanes gives
+      // segment()'s segmentation) and the reply comes when they are done; a
+      // newer segment request or photo meanwhile wins (this one is answered
+      // with an error marked superseded). Lane workers that cannot run: here.
       segment(msg) {
         running = false;
-        const r = session.segment();
-        send('segmented', msg.id, Object.assign(r, sizes()));
-        if (view !== 'result') sendFrame(0);
-        start(true);
+        const gen = ++segmentGen;
+        const lanes = session.canSegmentFromLanes() ? laneCount({}) : 1;
+        const finish = (r, n) => {
+          send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n }));
+          if (view !== 'result') sendFrame(0);
+          start(true);
+        };
+        if (lanes <= 1) {
+          try {
+            finish(session.segment(), 1);
+          } finally {
+            settleSegment(gen);
+          }
+          return;
+        }
+        segmentPending = gen; // requests that need the segmentation wait for it
+        const t0 = now();
+        const values = {};
+        for (const name of regionGrowthSegmentParams) values[name] = session.getParam(name);
+        const photo = session.render('original');
+        const pgen = photoGen;
+        const stale = () => gen !== segmentGen || pgen !== photoGen;
+        Promise.all(
+          Array.from({ length: lanes }, (_, lane) =>
+            env.lanes.run(
+              {
+                pixels: photo.buffer.slice(0),
+                width: session.workingWidth(),
+                height: session.workingHeight(),
+                style: 'modal',
+                values,
+                lane,
+                lanes,
+              },
+              () => {},
+            ),
+          ),
+        )
+          .then((results) => {
+            if (stale())
+              throw Object.assign(new Error('superseded by a newer segment request or photo'), {
+                superseded: true,
+              });
+            // ms: the whole segmentation, lanes included (the engine's is the merge and graph).
+            finish(Object.assign(session.segmentFromLanes(results), { ms: now() - t0 }), lanes);
+            settleSegment(gen);
+          })
+          .catch((e) => {
+            try {
+              if (e && e.laneWorkerFailed && !stale()) {
+                lanesBroken = true;
+                finish(session.segment(), 1);
+                settleSegment(gen);
+                return;
+              }
+            } catch (e2) {
+              e = e2;
+            }
+            const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+            send(
+              'error',
+              msg.id,
+              Object.assign(
+                { message: e instanceof Error ? e.message : String(e), fatal },
+                e && e.superseded ? { superseded: true } : {},
+              ),
+            );
+            settleSegment(gen);
+          });
       },
       anneal(msg) {
         start();
@@ -201,10 +271,17 @@
         view = msg.view;
         sendFrame(msg.id);
       },
-      // Region-growth abstraction of the current photo (GI 2020); one
-      // uninterruptible wasm call, the optimiser's state is untouched. While
-      // it runs, `abstractProgress` events (id 0, request = this id) report
-      // the regions grown, at most every 100 ms and once at the end.
+      // Region-growth abstraction of the current photo (GI 2020), progressive
+      // (issue 16; abstract/abstraction.h): "preview-stages" previews (growth
+      // budgets from abstractStageBudget), each an `abstractPicture` event (id
+      // 0, request = this id), then the exact run, the `abstracted` reply.
+      // Each stage grows in the lane workers when there are any (this worker
+      // stays free), else here in one wasm call per stage, with a yield between
+      // stages. A newer `abstract` request supersedes this one at once: its
+      // lane workers are stopped, it is answered with an error marked
+      // `superseded`, and the new one starts from its first stage. While a
+      // stage grows, `abstractProgress` events report its regions grown, at
+      // most every 100 ms and once at the end. The optimiser's state is untouched.
       abstract(msg) {
         if (!Protocol.abstractStyles.includes(msg.style))
           throw new Error(`style must be one of ${Protocol.abstractStyles.join('|')}, not '${msg.style}'`);
@@ -215,41 +292,15 @@
           throw new Error('abstract: values must be an object of {name: value}');
         if (msg.reference != null && !(msg.reference instanceof ArrayBuffer))
           throw new Error("abstract: reference must be the image file's bytes (ArrayBuffer)");
-        const values = msg.values || {};
+        // Previews only when the values ask for them (the page, the element and
+        // the API send their interactive default, 3).
+        const values = Object.assign({}, msg.values || {});
         const reference = msg.reference != null ? new Uint8Array(msg.reference) : null;
-        let lastSent = -Infinity;
-        const progress = (done, total) => {
-          const t = now();
-          if (done < total && t - lastSent < 100) return;
-          lastSent = t;
-          send('abstractProgress', 0, { request: msg.id, done, total });
-        };
-        const reply = (r, lanes) => {
-          r.report.lanes = lanes;
-          send(
-            'abstracted',
-            msg.id,
-            {
-              width: r.width,
-              height: r.height,
-              pixels: r.pixels.buffer,
-              png: r.png.buffer,
-              svg: r.svg,
-              report: r.report,
-              warning: r.warning,
-            },
-            [r.pixels.buffer, r.png.buffer],
-          );
-        };
-        const lanes = laneCount(values);
-        if (lanes <= 1) {
-          reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
-          return;
-        }
-        // The same result from `lanes` lane workers (abstract/lanes.h
-        // growAbstractionLane / abstractImageFromLanes); the reply comes later.
-        // Fail fast: the lanes check the values before growing; the reference
-        // is only read at the end, so it is checked here.
+        // Fail fast, before superseding anything: every value and the stage
+        // count are checked by asking for the first budget; the reference is
+        // only read at the end of a stage, so it is checked here.
+        const previews =
+          values['preview-stages'] === undefined ? 0 : Math.round(Number(values['preview-stages']));
         if (msg.style === 'palette') {
           if (!reference) throw new Error('the palette style needs a reference image');
           try {
@@ -258,50 +309,129 @@
             throw new Error(`reference image: ${e.message}`);
           }
         }
-        const gen = photoGen;
-        const photo = session.render('original');
-        const done = new Array(lanes).fill(0),
-          total = new Array(lanes).fill(0);
-        Promise.all(
-          Array.from({ length: lanes }, (_, lane) =>
-            env.lanes.run(
-              {
-                pixels: photo.buffer.slice(0),
-                width: session.workingWidth(),
-                height: session.workingHeight(),
-                style: msg.style,
-                values,
-                lane,
-                lanes,
-              },
-              (d, t) => {
-                done[lane] = d;
-                total[lane] = t;
-                const sum = (a) => a.reduce((x, y) => x + y, 0);
-                if (total.every((t) => t > 0)) progress(sum(done), sum(total));
-              },
-            ),
-          ),
-        )
-          .then((results) => {
-            if (gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
-            reply(session.abstractFromLanes(msg.style, values, reference, results), lanes);
-          })
-          .catch((e) => {
+        if (abstractRun) supersede(abstractRun);
+        const run = (abstractRun = { id: msg.id, cancelled: false, gen: photoGen });
+        const stages = previews + 1;
+        const records = [];
+        let lastSent = -Infinity;
+        const progress = (done, total) => {
+          if (run.cancelled) return;
+          const t = now();
+          if (done < total && t - lastSent < 100) return;
+          lastSent = t;
+          send('abstractProgress', 0, { request: msg.id, done, total });
+        };
+        const fail = (e) => {
+          if (run.cancelled) return;
+          if (abstractRun === run) abstractRun = null;
+          const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
+          send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
+        };
+        // The stage after k, after a yield (messages between two stages are
+        // answered, and a newer request supersedes this one).
+        const next = (k) =>
+          schedule(() => {
             try {
-              // Lane workers that cannot start or that crashed: the same result in
-              // this worker, and one lane from now on.
-              if (e && e.laneWorkerFailed && gen === photoGen) {
-                lanesBroken = true;
-                reply(session.abstractWithProgress(msg.style, values, reference, progress), 1);
-                return;
-              }
-            } catch (e2) {
-              e = e2;
+              stage(k + 1);
+            } catch (e) {
+              fail(e);
             }
-            const fatal = typeof WebAssembly !== 'undefined' && e instanceof WebAssembly.RuntimeError;
-            send('error', msg.id, { message: e instanceof Error ? e.message : String(e), fatal });
           });
+        // Stage k; the first runs within this request (an error is its reply).
+        const stage = (k) => {
+          if (run.cancelled) return;
+          const exact = k === previews;
+          const t0 = now();
+          // The first preview grows here and at once (AbstractSession::preview:
+          // only the picture), while the lane workers start, so it never waits
+          // for them; so do all previews without lanes.
+          if (!exact && (k === 0 || laneCount(values) <= 1)) {
+            if (k === 0 && env && env.lanes && env.lanes.warm && laneCount(values) > 1) env.lanes.warm();
+            const p = session.abstractPreview(msg.style, values, reference, k);
+            const rec = {
+              stage: p.stage,
+              of: p.of,
+              exact: false,
+              budget: p.budget,
+              workWidth: p.width,
+              workHeight: p.height,
+              seeds: p.seeds,
+              pixelsVisited: p.pixelsVisited,
+              ms: now() - t0,
+              lanes: 1,
+            };
+            records.push(rec);
+            send(
+              'abstractPicture',
+              0,
+              Object.assign(
+                { request: msg.id, width: p.width, height: p.height, pixels: p.pixels.buffer },
+                rec,
+              ),
+              [p.pixels.buffer],
+            );
+            next(k);
+            return;
+          }
+          let budget = Number(values['growth-budget'] || 0);
+          if (!exact) budget = session.abstractStageBudget(values, k);
+          // A stage is an abstraction with its budget and no previews of its own.
+          const stageValues = Object.assign({}, values, { 'preview-stages': 0 });
+          if (!exact) stageValues['growth-budget'] = budget;
+          const done = (r, lanes) => {
+            if (run.cancelled) return;
+            const rec = {
+              stage: k + 1,
+              of: stages,
+              exact,
+              budget,
+              workWidth: r.width,
+              workHeight: r.height,
+              seeds: r.report.seeds.count,
+              pixelsVisited: r.report.pixelsVisited,
+              ms: now() - t0,
+              lanes,
+            };
+            records.push(rec);
+            if (!exact) {
+              send(
+                'abstractPicture',
+                0,
+                Object.assign(
+                  { request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer },
+                  rec,
+                ),
+                [r.pixels.buffer],
+              );
+              next(k);
+              return;
+            }
+            abstractRun = null;
+            r.report.lanes = lanes;
+            r.report.stages = records;
+            send(
+              'abstracted',
+              msg.id,
+              {
+                width: r.width,
+                height: r.height,
+                pixels: r.pixels.buffer,
+                png: r.png.buffer,
+                svg: r.svg,
+                report: r.report,
+                warning: r.warning,
+              },
+              [r.pixels.buffer, r.png.buffer],
+            );
+          };
+          growStage(run, msg.style, stageValues, reference, progress, done, fail);
+        };
+        try {
+          stage(0);
+        } catch (e) {
+          if (abstractRun === run) abstractRun = null;
+          throw e;
+        }
       },
       export(msg) {
         if (msg.format === 'png') {
@@ -391,6 +521,85 @@
         if (!exact) start();
       },
     };
+    // Counts segment requests (a regiongrowth segmentation in lanes answers
+    // only if no newer one came), and the registry's regiongrowth segmenter
+    // parameters the lanes need.
+    let segmentGen = 0;
+    let segmentPending = 0; // the gen of a segmentation growing in lanes, else 0
+    const deferred = []; // requests that arrived meanwhile (see handle)
+    // A segmentation ended: the requests that waited for it run now, in order.
+    function settleSegment(gen) {
+      if (gen !== segmentGen) return; // a newer segment request settles instead
+      segmentPending = 0;
+      while (deferred.length && !segmentPending) api.handle(deferred.shift());
+    }
+    const regionGrowthSegmentParams = Module.paramSpecs()
+      .params.filter((p) => (p.methods || []).includes('regiongrowth') && p.name !== 'growth-threads')
+      .map((p) => p.name);
+    // The abstraction running (abstract requests): {id, cancelled, gen}.
+    let abstractRun = null;
+    function supersede(run) {
+      run.cancelled = true;
+      abstractRun = null;
+      // Lane workers busy with it cannot be interrupted: they are stopped
+      // (and started again on the next use).
+      if (env && env.lanes && env.lanes.cancel) env.lanes.cancel();
+      send('error', run.id, { message: 'superseded by a newer abstract request', superseded: true });
+    }
+    // One stage's growth: in the lane workers (the same result as one lane,
+    // abstract/lanes.h) or here; done(result, lanes) or fail(error).
+    function growStage(run, style, values, reference, progress, done, fail) {
+      const lanes = laneCount(values);
+      if (lanes <= 1) {
+        // One wasm call (stages after the first come after a yield, see stage()).
+        done(session.abstractWithProgress(style, values, reference, progress), 1);
+        return;
+      }
+      const photo = session.render('original');
+      const doneL = new Array(lanes).fill(0),
+        total = new Array(lanes).fill(0);
+      Promise.all(
+        Array.from({ length: lanes }, (_, lane) =>
+          env.lanes.run(
+            {
+              pixels: photo.buffer.slice(0),
+              width: session.workingWidth(),
+              height: session.workingHeight(),
+              style,
+              values,
+              lane,
+              lanes,
+            },
+            (d, t) => {
+              doneL[lane] = d;
+              total[lane] = t;
+              const sum = (a) => a.reduce((x, y) => x + y, 0);
+              if (total.every((t) => t > 0)) progress(sum(doneL), sum(total));
+            },
+          ),
+        ),
+      )
+        .then((results) => {
+          if (run.cancelled) return;
+          if (run.gen !== photoGen) throw new Error('the photo changed while its abstraction was running');
+          done(session.abstractFromLanes(style, values, reference, results), lanes);
+        })
+        .catch((e) => {
+          if (run.cancelled) return;
+          try {
+            // Lane workers that cannot start or that crashed: the same stage in
+            // this worker, and one lane from now on (the picture on screen stays).
+            if (e && e.laneWorkerFailed && run.gen === photoGen) {
+              lanesBroken = true;
+              done(session.abstractWithProgress(style, values, reference, progress), 1);
+              return;
+            }
+          } catch (e2) {
+            e = e2;
+          }
+          fail(e);
+        });
+    }
     // Lanes for an abstraction: one per lane worker, none when growth-threads
     // is given, and fewer for big photos (each lane holds its own copy: about
     // 60 bytes per pixel, at most 8 M pixel-lanes in all).
@@ -420,8 +629,14 @@
       send(type, id, Object.assign(sizes(), { pixels: pixels.buffer }, fields), [pixels.buffer]);
     }
 
-    return {
+    const api = {
       handle(msg) {
+        // While a regiongrowth segmentation grows in lanes, the requests that
+        // work on the segmentation wait (a new photo or segment go ahead and win).
+        if (segmentPending && msg && !['segment', 'load', 'setImage', 'selfTest'].includes(msg.type)) {
+          deferred.push(msg);
+          return;
+        }
         try {
           if (!msg || msg.v !== Protocol.VERSION)
             throw new Error(`unsupported protocol version ${msg && msg.v}`);
@@ -450,6 +665,7 @@
       },
       session,
     };
+    return api;
   }
 
   function createLaneCore(Module, post) {
@@ -483,8 +699,31 @@
     const laneWorkers = [];
     let laneSeq = 0;
     const laneFailure = (message) => Object.assign(new Error(message), { laneWorkerFailed: true });
+    const pending = new Map(); // lane -> reject of the request it runs
     return {
       count,
+      // Starts the lane workers that are not running yet (they load the
+      // engine in parallel), so the next run does not wait for them.
+      warm() {
+        for (let lane = 0; lane < count; ++lane)
+          if (!laneWorkers[lane])
+            try {
+              laneWorkers[lane] = startWorker();
+            } catch (e) {
+              return; // run() reports it when a lane is asked for
+            }
+      },
+      // Stops every lane worker that is growing (a superseded abstraction);
+      // their requests reject with `superseded`, and the next run starts new ones.
+      cancel() {
+        for (const [lane, reject] of pending) {
+          const w = laneWorkers[lane];
+          if (w) w.terminate();
+          laneWorkers[lane] = undefined;
+          reject(Object.assign(new Error('superseded'), { superseded: true }));
+        }
+        pending.clear();
+      },
       run(request, onProgress) {
         const id = ++laneSeq;
         let w;
@@ -498,7 +737,14 @@
           w.terminate();
           if (laneWorkers[request.lane] === w) laneWorkers[request.lane] = undefined;
         };
-        return new Promise((resolve, reject) => {
+        return new Promise((resolve0, reject0) => {
+          const settle = (f) => (v) => {
+            if (pending.get(request.lane) === reject0) pending.delete(request.lane);
+            f(v);
+          };
+          const resolve = settle(resolve0),
+            reject = settle(reject0);
+          pending.set(request.lane, reject0);
           const onMessage = (e) => {
             const m = e.data;
             if (!m || m.id !== id) return;

@@ -81,6 +81,20 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   w.key("scratchBytes").value(a.scratchBytes);
   if (opt.peakBytes >= 0) w.key("peakBytes").value(opt.peakBytes);
   w.endObject();
+  // Progressive abstraction (issue 16): every stage of the run, previews
+  // first, with its time and closeness to the exact picture.
+  w.key("stages").beginArray();
+  for (const auto& r : s.stages()) {
+    const StagePicture& st = r.stage;
+    w.beginObject();
+    w.key("stage").value(st.stage + 1).key("of").value(st.stages);
+    w.key("exact").value(st.exact).key("budget").value(st.budget);
+    w.key("workWidth").value(st.workWidth).key("workHeight").value(st.workHeight);
+    w.key("seeds").value(st.seeds).key("pixelsVisited").value(st.pixelsVisited);
+    w.key("equalPixels").value(r.equalShare).key("psnr").value(r.psnr);
+    w.endObject();
+  }
+  w.endArray();
   w.key("timings").beginObject();
   for (const auto& t : opt.timingsBefore) w.key(t.first).value(t.second);
   if (style == AbstractStyle::Palette) w.key("palette").value(s.paletteMs());
@@ -88,6 +102,13 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   w.key("lab").value(t.lab).key("seeds").value(t.seeds).key("growth").value(t.growth);
   w.key("flatten").value(t.flatten).key("style").value(t.style).key("render").value(t.render);
   w.key("abstract").value(t.total);
+  // Each stage's own wall and process CPU ms, in the order of "stages".
+  w.key("stages").beginArray();
+  for (const auto& r : s.stages()) w.value(r.stage.ms);
+  w.endArray();
+  w.key("stagesCpu").beginArray();
+  for (const auto& r : s.stages()) w.value(r.stage.cpuMs);
+  w.endArray();
   for (const auto& x : opt.timingsAfter) w.key(x.first).value(x.second);
   w.endObject();
   w.endObject();
