@@ -25,7 +25,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# npm packages (devDependencies: playwright-core, prettier, eslint; no
+# npm packages (devDependencies: playwright-core, prettier, eslint, axe-core; no
 # browser download). Reinstall when the lock file changed since the last
 # install.
 stamp=node_modules/.wholetone-lock

@@ -295,7 +295,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
       assert.match(svg, /<svg[^>]*viewBox="0 0 64 43"/);
       assert.match(svg, /<path /);
       assert.doesNotMatch(svg, /<script/i);
-      assert.match(dl.suggestedFilename(), new RegExp(`small-abstract-${style}\\.svg`));
+      assert.match(dl.suggestedFilename(), new RegExp(`small-flat-colour-regions-${style}\\.svg`));
       // Grown in lanes that traced their own contours: the one-lane SVG exactly.
       if (lanes > 1)
         assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));

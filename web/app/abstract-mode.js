@@ -1,4 +1,4 @@
-// abstract-mode.js - the "Region abstraction" mode of the studio (GI 2020,
+// abstract-mode.js - the "Flat-colour regions" mode of the studio (GI 2020,
 // "Image Abstraction through Overlapping Region Growth"; engine:
 // abstract/abstraction.h abstractImage). The mode switch picks artistic
 // thresholding or region abstraction; in abstraction mode the style
@@ -235,7 +235,7 @@ export function initAbstractMode(app) {
       ? `Reference: ${reference.name}`
       : 'No reference image yet.';
   }
-  const fileBase = () => `${app.baseName()}-abstract-${result?.report.style || style()}`;
+  const fileBase = () => `${app.baseName()}-flat-colour-regions-${result?.report.style || style()}`;
   // Downloads come at the photo's full size, drawn by the engine from the
   // last abstraction's vectors (the result shown is at the working size).
   async function exportAbstraction(format) {
@@ -268,18 +268,31 @@ export function initAbstractMode(app) {
   });
 
   // ---- the mode switch ----------------------------------------------------------
-  const thresholdOnly = () =>
-    [...document.querySelectorAll('aside.controls > fieldset')].filter(
-      (f) => !f.contains($('file')) && f.id !== 'mode-switch' && f.id !== 'abstract-controls',
-    );
+  // What belongs to the black-and-white mode only (marked in index.html).
+  const thresholdOnly = () => [...document.querySelectorAll('[data-threshold-only]')];
+  // The header follows the mode.
+  const HEADERS = {
+    threshold: [
+      'wholetone — black-and-white studio',
+      'Photographs into black-and-white art, optimised live while you move the sliders.',
+    ],
+    abstract: [
+      'wholetone — flat-colour regions studio',
+      'Photographs into flat-colour regions: an abstraction that keeps the shapes that matter.',
+    ],
+  };
   async function setMode(abstract) {
     if (abstract === active) return;
     active = abstract;
     document.body.dataset.mode = abstract ? 'abstract' : 'threshold';
     box.hidden = !abstract;
     for (const f of thresholdOnly()) f.hidden = abstract;
-    for (const el of [$('status'), document.querySelector('.chart')]) if (el) el.hidden = abstract;
+    $('status').hidden = abstract;
     $('abstract-bar').hidden = !abstract;
+    $('abstract-exports').hidden = !abstract;
+    const [title, tagline] = HEADERS[abstract ? 'abstract' : 'threshold'];
+    document.title = title;
+    $('tagline').textContent = tagline;
     for (const r of document.querySelectorAll('input[name=view]')) {
       r.disabled = abstract && (r.value === 'segments' || r.value === 'mean');
       if (r.disabled && r.checked) {

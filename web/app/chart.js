@@ -22,27 +22,66 @@ export function createEnergyChart(canvas, legend) {
       sw.style.background = colour;
       item.append(
         sw,
-        document.createTextNode(name === 'col' ? 'colour' : name === 'opp' ? 'opposite' : name),
+        document.createTextNode(
+          { col: 'colour', area: 'black area', alike: 'edges', opp: 'similar neighbours', group: 'features' }[
+            name
+          ] || name,
+        ),
       );
       legend.append(item);
     }
   }
+  // Labelled axes: steps along the bottom, energy on the left (0 to the
+  // largest value drawn), temperature on a log scale on the right.
   function draw() {
     const ctx = canvas.getContext('2d');
     const w = canvas.width,
-      h = canvas.height,
-      pad = 4;
+      h = canvas.height;
+    const left = 64,
+      right = 64,
+      top = 10,
+      bottom = 34;
+    const pw = w - left - right,
+      ph = h - top - bottom;
     ctx.clearRect(0, 0, w, h);
-    ctx.strokeStyle = '#ccc';
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, w, h);
+    ctx.strokeStyle = '#bbb';
     ctx.lineWidth = 1;
-    ctx.strokeRect(0.5, 0.5, w - 1, h - 1);
-    if (points.length < 2) return;
+    ctx.strokeRect(left + 0.5, top + 0.5, pw - 1, ph - 1);
+    ctx.fillStyle = '#333';
+    ctx.font = '13px system-ui, sans-serif';
+    ctx.textBaseline = 'middle';
+    ctx.save();
+    ctx.translate(14, top + ph / 2);
+    ctx.rotate(-Math.PI / 2);
+    ctx.textAlign = 'center';
+    ctx.fillText('energy (lower: better)', 0, 0);
+    ctx.restore();
+    ctx.save();
+    ctx.translate(w - 12, top + ph / 2);
+    ctx.rotate(Math.PI / 2);
+    ctx.textAlign = 'center';
+    ctx.fillText('temperature (log)', 0, 0);
+    ctx.restore();
+    ctx.textAlign = 'center';
+    ctx.fillText('optimiser steps (temperature changes)', left + pw / 2, h - 10);
+    if (points.length < 2) {
+      ctx.fillText('The chart fills in while the optimiser runs.', left + pw / 2, top + ph / 2);
+      return;
+    }
     const s0 = points[0].steps,
       s1 = Math.max(s0 + 1, points[points.length - 1].steps);
-    const x = (s) => pad + ((s - s0) / (s1 - s0)) * (w - 2 * pad);
+    const x = (s) => left + ((s - s0) / (s1 - s0)) * pw;
     let emax = 1e-9;
     for (const p of points) for (const [k] of SERIES) emax = Math.max(emax, p.best[k]);
-    const y = (v) => h - pad - (v / emax) * (h - 2 * pad);
+    const y = (v) => top + ph - (v / emax) * ph;
+    ctx.textAlign = 'left';
+    ctx.fillText(String(s0), left, h - 25);
+    ctx.textAlign = 'right';
+    ctx.fillText(String(s1), left + pw, h - 25);
+    ctx.fillText(emax.toPrecision(2), left - 4, top + 6);
+    ctx.fillText('0', left - 4, top + ph - 4);
     for (const [k, colour, width] of SERIES) {
       ctx.beginPath();
       ctx.strokeStyle = colour;
@@ -55,7 +94,11 @@ export function createEnergyChart(canvas, legend) {
     const lt = points.map((p) => Math.log10(Math.max(1e-6, p.temperature)));
     const tmin = Math.min(...lt),
       tmax = Math.max(tmin + 1e-6, ...lt);
-    const yt = (v) => h - pad - ((v - tmin) / (tmax - tmin)) * (h - 2 * pad);
+    const yt = (v) => top + ph - ((v - tmin) / (tmax - tmin)) * ph;
+    ctx.fillStyle = '#333';
+    ctx.textAlign = 'left';
+    ctx.fillText((10 ** tmax).toPrecision(2), left + pw + 4, top + 6);
+    ctx.fillText((10 ** tmin).toPrecision(2), left + pw + 4, top + ph - 4);
     ctx.beginPath();
     ctx.strokeStyle = '#ff7f0e';
     ctx.setLineDash([4, 3]);

@@ -7,6 +7,8 @@
 //   options.note  optional {text, title}: how a change takes effect, shown
 //                 next to the label (e.g. "applies live"; registry.js)
 //   options.idPrefix  prefixes the element ids (two controls of one parameter)
+// Each control has a .why line (empty until the page explains why a change
+// left the picture as it was) and a number box with a label of its own.
 const WIDE = 2500; // more slider positions than this: a number box only
 
 export function createControl(spec, onChange, options = {}) {
@@ -70,7 +72,12 @@ export function createControl(spec, onChange, options = {}) {
       range.max = spec.max;
       range.step = spec.step;
       range.id = id;
-      num.setAttribute('aria-label', `${spec.label} (number)`);
+      num.id = `${id}-number`;
+      const numLabel = document.createElement('label');
+      numLabel.htmlFor = num.id;
+      numLabel.className = 'visually-hidden';
+      numLabel.textContent = `${spec.label} (number)`;
+      row.append(numLabel);
       range.addEventListener('input', () => {
         num.value = range.value;
         onChange(spec.name, Number(range.value), false);
@@ -98,7 +105,15 @@ export function createControl(spec, onChange, options = {}) {
   help.id = `${id}-help`;
   help.textContent = spec.help;
   wrap.append(help);
-  wrap.querySelector(`#${CSS.escape(id)}`).setAttribute('aria-describedby', describedBy.join(' '));
+  // Why a change left the picture as it was (main.js: no silent controls).
+  const why = document.createElement('p');
+  why.className = 'why';
+  why.id = `${id}-why`;
+  why.setAttribute('aria-live', 'polite');
+  describedBy.push(why.id);
+  wrap.append(why);
+  for (const el of wrap.querySelectorAll('input, select'))
+    if (el.type !== 'hidden') el.setAttribute('aria-describedby', describedBy.join(' '));
   set(spec.default);
   return { element: wrap, get, set, spec };
 }

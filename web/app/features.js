@@ -234,6 +234,15 @@ export function createFeaturePainter({ overlay, target, toImage, onStrokeStart, 
   target.addEventListener('pointercancel', end);
 
   return {
+    // One dab at a photo pixel, as a stroke of its own (the keyboard's brush).
+    dabAt(p) {
+      if (!active || !width) return;
+      onStrokeStart?.();
+      stroke = { last: p, box: [p.x, p.y, p.x, p.y] };
+      rle = null;
+      stamp(p.x, p.y);
+      end();
+    },
     // The picture's size (the working copy), which the overlay canvas takes.
     setOverlaySize(w, h) {
       if (w === ow && h === oh) return;

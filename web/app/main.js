@@ -43,6 +43,17 @@ const controls = new Map(); // name -> control
 const specOf = (name) => state.specs.params.find((p) => p.name === name);
 const chart = createEnergyChart(document.getElementById('chart'), document.getElementById('chart-legend'));
 const STORAGE_KEY = 'wholetone-settings';
+const ADVANCED_KEY = 'wholetone-advanced'; // the "Advanced" disclosure open or shut
+// Started at once, while the worker and its wasm start (issue 20: the first
+// picture under a second): the stored photo (IndexedDB) and the sample.
+const early = { stored: loadPhoto().catch((err) => ({ error: err })), sample: null };
+early.sample = { url: $('sample').value, bytes: fetchBytes($('sample').value) };
+early.sample.bytes.catch(() => {}); // reported when used
+async function fetchBytes(url) {
+  const res = await fetch(url);
+  if (!res.ok) throw new Error(`HTTP ${res.status}`);
+  return res.arrayBuffer();
+}
 let pendingFixes = null; // fixes from saved settings, applied once their photo is segmented
 
 function persist() {
@@ -97,6 +108,17 @@ function clearNotice() {
 const status = (t) => {
   $('status').textContent = t;
 };
+// The loading state over the picture: a photo being opened covers the
+// previous one until its own first picture is drawn (or it is refused).
+function showLoading(text) {
+  $('loading-text').textContent = text;
+  $('loading').hidden = false;
+  document.body.dataset.loading = '1';
+}
+function hideLoading() {
+  $('loading').hidden = true;
+  delete document.body.dataset.loading;
+}
 const count = (name) => {
   document.body.dataset[name] = String(Number(document.body.dataset[name] || 0) + 1);
 };
@@ -197,6 +219,7 @@ function cancelWork() {
     drawMarks();
     updateFixCount();
   }
+  hideLoading();
   status('Cancelled; restoring the previous state…');
   count('cancels');
 }
@@ -225,7 +248,7 @@ function buildControls(specs) {
   // parameters that apply to the next photo (the pixel limit, the EXIF
   // orientation).
   shown.filter((s) => s.group === 'working').forEach((s) => add($('photo-controls'), s));
-  const limits = details($('photo-controls'), 'Decoding');
+  const limits = details($('photo-controls'), 'Decoding limits');
   shown.filter(nextPhoto).forEach((s) => add(limits, s));
   // Segmentation: the segmenter, each segmenter's own parameters (shown while
   // it is chosen), then the rest that re-segments.
@@ -233,15 +256,14 @@ function buildControls(specs) {
   const method = shown.find((s) => s.name === 'method');
   add(seg, method);
   shown.filter((s) => s.methods.length > 0).forEach((s) => add(seg, s));
-  const segMore = details(seg, 'Advanced');
   shown
     .filter((s) => resegments(s) && s.methods.length === 0 && s !== method && s.group !== 'working')
-    .forEach((s) => add(segMore, s));
+    .forEach((s) => add(seg, s));
   // Style, optimiser, post-processing, vector options.
   shown.filter((s) => s.group === 'energy').forEach((s) => add($('energy-controls'), s));
   const anneal = $('anneal-controls');
   const basic = ['subgraph', 'seed'];
-  const annealMore = details(anneal, 'Advanced');
+  const annealMore = details(anneal, 'More optimiser settings');
   for (const s of shown.filter((p) => p.group === 'anneal')) {
     if (basic.includes(s.name)) add(anneal, s, anneal.querySelector('.buttons'));
     else add(annealMore, s);
@@ -250,6 +272,109 @@ function buildControls(specs) {
   shown.filter((s) => s.group === 'trace').forEach((s) => add($('trace-controls'), s));
   for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
   showMethodParams();
+}
+// The "Advanced" disclosure (segmentation) keeps its state in this browser.
+{
+  const adv = $('advanced');
+  try {
+    adv.open = localStorage.getItem(ADVANCED_KEY) === 'open';
+  } catch {
+    /* storage disabled: shut */
+  }
+  adv.addEventListener('toggle', () => {
+    try {
+      localStorage.setItem(ADVANCED_KEY, adv.open ? 'open' : 'shut');
+    } catch {
+      /* storage disabled */
+    }
+  });
+}
+
+// ---- no silent controls (issue 20) ------------------------------------------------
+// A change either alters the picture or its control says why not, in its
+// .why line: at once when the page knows the change cannot show (no
+// features yet, clean-up switched off, a downloads-only or next-photo
+// setting), otherwise once the run it started has finished with the same
+// picture as before.
+const current = (name) => {
+  const c = controls.get(name);
+  return Number(enumText(c.spec, name in state.values ? state.values[name] : defaultValue(c.spec)));
+};
+function say(name, text) {
+  const el = controls.get(name)?.element.querySelector('.why');
+  if (el) el.textContent = text;
+}
+// Why a change cannot alter the picture right now; '' when it can.
+function cannotShow(spec) {
+  const name = spec.name;
+  if (spec.apply === 'export')
+    return 'Changes only the downloads (the SVG and the full-size PNG); the picture on screen stays as it is.';
+  if (spec.apply === 'load') return 'Applies to the next photo you open.';
+  if ((name === 'w-group' || name === 'p') && !painter.hasFeatures())
+    return 'No effect until there are features: paint some (Features) or load a label image.';
+  if (
+    (name === 'area-threshold' || name === 'edge-threshold') &&
+    current('open') === 0 &&
+    current('close') === 0
+  )
+    return 'No effect while "Remove black specks" and "Fill white holes" are both 0.';
+  if (name === 'line-width' && current('edge-lines') >= 1)
+    return 'No effect while "Outline edges" is 1 (no lines).';
+  return '';
+}
+const SAME_PICTURE = {
+  energy: 'Same picture: on this photo the other terms still outweigh this change; try a bigger step.',
+  anneal: 'Same picture: this changes how the optimiser searches, and it found the same answer.',
+  post: 'Same picture: no region of this photo is affected at this value.',
+  segment: 'Same picture: the new regions came out black and white as before.',
+};
+let pendingExplain = null; // {names, before, armed} for the change in flight
+function watchChange(names) {
+  const unexplained = names.filter((n) => {
+    const why = cannotShow(controls.get(n).spec);
+    say(n, why);
+    return !why;
+  });
+  if (unexplained.length === 0) return;
+  if (pendingExplain && !pendingExplain.armed)
+    pendingExplain.names = [...new Set([...pendingExplain.names, ...unexplained])];
+  else pendingExplain = { names: unexplained, before: state.resultHash, armed: false };
+}
+// The engine has the change (its reply came): the next finished run shows its effect.
+function armExplain() {
+  if (pendingExplain) pendingExplain.armed = true;
+}
+let explainDue = false;
+function explainPending() {
+  explainDue = false;
+  const pe = pendingExplain;
+  if (!pe || !pe.armed) return;
+  pendingExplain = null;
+  const same = pe.before !== undefined && pe.before === state.resultHash;
+  for (const n of pe.names) {
+    const spec = controls.get(n).spec;
+    const kind =
+      spec.apply === 'segment'
+        ? 'segment'
+        : ['energy', 'anneal', 'post'].includes(spec.group)
+          ? spec.group
+          : 'anneal';
+    say(n, same ? SAME_PICTURE[kind] : '');
+  }
+  document.body.dataset.explained = String(Number(document.body.dataset.explained || 0) + 1);
+}
+// Target black area on its own: with the strength at 0 the target would do
+// nothing, so moving it turns the strength on at 1, the weight the paper's
+// Figure 9 uses with its targets (and the presets here), and says so.
+function targetNeedsStrength(name, batch) {
+  if (name !== 'target-area' || current('w-area') !== 0 || 'w-area' in batch) return false;
+  controls.get('w-area').set(1);
+  batch['w-area'] = 1;
+  say(
+    'w-area',
+    'Turned on (1) because you moved "Target black area": at 0 the target has no effect. Set it back to 0 to ignore the target.',
+  );
+  return true;
 }
 function showMethodParams() {
   const method = controls.get('method').get();
@@ -272,12 +397,16 @@ function onParamChange(name, value, committed) {
   if (name === 'method') showMethodParams();
   if (sendsAtOnce(spec)) {
     sendBatch[name] = value;
+    targetNeedsStrength(name, sendBatch);
+    if (committed) watchChange(Object.keys(sendBatch));
     if (!sendTimer) sendTimer = requestAnimationFrame(sendNow);
   } else if (committed && resegments(spec)) {
     clearTimeout(segTimer);
     const batch = { [name]: value };
+    watchChange([name]);
     segTimer = setTimeout(() => applyAndSegment(batch), 200);
   } else if (committed && nextPhoto(spec)) {
+    say(name, cannotShow(spec));
     applyForNextPhoto(spec, value);
   }
 }
@@ -285,7 +414,10 @@ async function sendNow() {
   sendTimer = null;
   const batch = sendBatch;
   sendBatch = {};
-  if (await applyValues(batch)) document.body.dataset.lastChange = String(performance.now());
+  if (await applyValues(batch)) {
+    document.body.dataset.lastChange = String(performance.now());
+    armExplain();
+  }
 }
 // setParams, all or nothing: on success the values become the state, on a
 // refusal the controls go back and the engine's message is shown.
@@ -310,7 +442,9 @@ function revertControls(batch) {
   showMethodParams();
 }
 async function applyAndSegment(batch) {
-  if ((await applyValues(batch)) && state.photo) segment();
+  if ((await applyValues(batch)) && state.photo) {
+    await segment();
+  }
 }
 async function applyForNextPhoto(spec, value) {
   if (await applyValues({ [spec.name]: value }))
@@ -320,6 +454,7 @@ async function applyForNextPhoto(spec, value) {
 // ---- photo, segmentation, frames ------------------------------------------------
 async function openBytes(bytes, name, restored) {
   status(`Decoding ${name}…`);
+  showLoading(`Opening ${name}…`);
   try {
     const loaded = await call('load', { bytes: bytes.slice(0) });
     keepPrevious();
@@ -329,6 +464,7 @@ async function openBytes(bytes, name, restored) {
     return true;
   } catch (err) {
     if (isCancelled(err)) return;
+    hideLoading();
     const tooLarge = /above the limit/.test(err.message);
     showError(`${name}: ${err.message}` + (state.photo ? ' — kept the previous photo.' : ''));
     status(state.photo ? `Kept ${state.photo.name}.` : 'No photo.');
@@ -391,24 +527,30 @@ async function afterLoad(loaded, name) {
       pixels: loaded.pixels,
     });
   const turned = loaded.oriented ? ` (turned as its EXIF orientation ${loaded.orientation} says)` : '';
-  status(`${name}: ${sizeText()}${turned}. Segmenting…`);
-  segment();
+  segment(`${name}: ${sizeText()}${turned}. `);
   // For the viewport and the abstraction: the working copy's pixels and size.
   const detail = { width: loaded.workingWidth, height: loaded.workingHeight, pixels: loaded.pixels };
   document.dispatchEvent(new CustomEvent('wholetone:photo', { detail }));
 }
-async function segment() {
+async function segment(prefix = '') {
   const t0 = performance.now();
   document.body.dataset.state = 'segmenting';
+  const w = state.workingWidth || state.width,
+    h = state.workingHeight || state.height;
+  status(`${prefix}Segmenting ${w.toLocaleString('en')} × ${h.toLocaleString('en')} …`);
   try {
     chart.reset();
     const r = await call('segment', {});
+    firstFrameDue = true;
+    armExplain(); // a change that re-segmented: the run that starts now shows its effect
     state.workingWidth = r.workingWidth; // "working-pixels" may have changed
     state.workingHeight = r.workingHeight;
     drawMarks();
     applyBrushRadius();
     painter.setOverlaySize(r.workingWidth, r.workingHeight);
-    status(`${r.regions} regions (${r.ms.toFixed(0)} ms; ${sizeText()}). Optimising…`);
+    status(`Optimising ${r.regions.toLocaleString('en')} regions…`);
+    $('status-numbers').textContent =
+      `${r.regions} regions, segmented in ${r.ms.toFixed(0)} ms; ${sizeText()}.`;
     if (
       pendingFixes &&
       pendingFixes.photo &&
@@ -430,6 +572,7 @@ async function segment() {
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
   } catch (err) {
     if (isCancelled(err)) return;
+    hideLoading();
     showError(err);
     document.body.dataset.state = 'error';
   }
@@ -442,11 +585,41 @@ function drawFrame(msg) {
     view.height = marks.height = msg.height;
     drawMarks();
   }
-  view
-    .getContext('2d')
-    .putImageData(new ImageData(new Uint8ClampedArray(msg.pixels), msg.width, msg.height), 0, 0);
+  const pixels = new Uint8ClampedArray(msg.pixels);
+  view.getContext('2d').putImageData(new ImageData(pixels, msg.width, msg.height), 0, 0);
+  if (firstFrameDue) {
+    firstFrameDue = false;
+    hideLoading();
+  }
+  if (msg.view === 'result') {
+    state.resultHash = hashPixels(pixels);
+    document.body.dataset.resultHash = state.resultHash;
+    if (explainDue) explainPending();
+    if (msg.fixed && fixClickAt) {
+      // Click -> the fixed region drawn (the worker's frame right after the fix).
+      document.body.dataset.fixLatency = (performance.now() - fixClickAt).toFixed(1);
+      fixClickAt = 0;
+    }
+  }
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
   document.body.dataset.lastFrame = String(performance.now());
+}
+// FNV-1a over every 4th byte of a frame: tells the page (and its tests)
+// whether a change altered the picture.
+function hashPixels(px) {
+  let h = 0x811c9dc5;
+  for (let i = 0; i < px.length; i += 4) h = Math.imul(h ^ (px[i] + 3 * px[i + 1]), 16777619);
+  return (h >>> 0).toString(16);
+}
+let fixClickAt = 0; // performance.now() of the last click-to-fix, until its frame is drawn
+let firstFrameDue = false; // the loading state goes when the new photo's first picture is drawn
+// How far the run has cooled: the schedule goes from the starting
+// temperature down to a ten-thousandth of it (threshold/schedule.h), so
+// log10(T0 / T) / 4 is the share of the way, on the temperature's own scale.
+function coolingShare(p) {
+  const t0 = Number(state.values['initial-temperature'] ?? specOf('initial-temperature')?.default ?? 100);
+  const share = Math.log10(t0 / Math.max(1e-300, p.temperature)) / 4;
+  return Math.max(0, Math.min(0.99, share));
 }
 function onProgress(p) {
   chart.add(p);
@@ -459,14 +632,22 @@ function onProgress(p) {
         ? 'polishing'
         : 'annealing'
       : 'paused';
-  status(
-    `T = ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
-      `area ${e.area.toFixed(3)}, alike ${e.alike.toFixed(3)}, opposite ${e.opp.toFixed(3)}, group ${e.group.toFixed(3)})` +
-      ` · ${p.steps} steps · ${phase}` +
-      (hasWorkingCopy() ? ` · ${sizeText()}` : ''),
-  );
+  const words = p.done
+    ? 'Done'
+    : !p.running
+      ? 'Paused'
+      : p.phase === 'polish'
+        ? 'Optimising — final polish'
+        : `Optimising — cooling ${Math.round(coolingShare(p) * 100)} %`;
+  status(words + (hasWorkingCopy() ? ` (${sizeText()})` : ''));
+  $('status-numbers').textContent =
+    `Temperature ${p.temperature.toPrecision(3)} · energy ${e.total.toFixed(5)} (colour ${e.col.toFixed(3)}, ` +
+    `area ${e.area.toFixed(3)}, edges ${e.alike.toFixed(3)}, similar ${e.opp.toFixed(3)}, features ${e.group.toFixed(3)})` +
+    ` · ${p.steps} steps · ${phase}` +
+    (p.run ? ` · run ${p.run + 1}` : '');
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
   count('progress');
+  if (p.done) explainDue = true; // once its frame is drawn (it follows the progress)
 }
 
 // "working at 1154×866 of 4000×3000" (or just the photo's size when it is
@@ -515,6 +696,27 @@ function drawMarks() {
     ctx.lineWidth = Math.max(1, rad / 3);
     ctx.strokeStyle = '#e0201b';
     ctx.stroke();
+  }
+  if (document.activeElement === view && state.width) {
+    // The keyboard's cross-hair (see the picture's keydown handler).
+    const p = cursorPoint();
+    const cx = (p.x + 0.5) * sx,
+      cy = (p.y + 0.5) * sy,
+      arm = rad * 3;
+    ctx.lineWidth = Math.max(1, rad / 2);
+    for (const [colour, width] of [
+      ['#fff', ctx.lineWidth * 3],
+      ['#1f4fd1', ctx.lineWidth],
+    ]) {
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = width;
+      ctx.beginPath();
+      ctx.moveTo(cx - arm, cy);
+      ctx.lineTo(cx + arm, cy);
+      ctx.moveTo(cx, cy - arm);
+      ctx.lineTo(cx, cy + arm);
+      ctx.stroke();
+    }
   }
 }
 function updateFixCount() {
@@ -619,18 +821,22 @@ async function restoreEngine() {
 let openSeq = 0;
 async function openUrl(url) {
   const seq = ++openSeq;
+  const name = url.split('/').pop();
+  showLoading(`Opening ${name}…`);
   try {
-    const res = await fetch(url);
-    if (!res.ok) throw new Error(`HTTP ${res.status}`);
-    const bytes = await res.arrayBuffer();
-    if (seq === openSeq) await openBytes(bytes, url.split('/').pop());
+    const prefetched = early.sample && early.sample.url === url ? early.sample.bytes : null;
+    early.sample = null;
+    const bytes = await (prefetched || fetchBytes(url));
+    if (seq === openSeq) await openBytes(bytes, name);
   } catch (err) {
+    hideLoading();
     showError(`${url}: ${err.message}`);
   }
 }
 async function openFile(file) {
   if (!file) return;
   const seq = ++openSeq;
+  showLoading(`Opening ${file.name}…`);
   const bytes = await file.arrayBuffer();
   if (seq === openSeq) await openBytes(bytes, file.name);
 }
@@ -659,17 +865,44 @@ document.addEventListener('paste', (e) => {
 view.addEventListener('click', (ev) => {
   if (!state.width || painter.isActive()) return;
   const { x, y } = imagePoint(ev);
+  fixClickAt = performance.now();
   timeline.record();
   fixAt(x, y, 'cycle');
 });
+// Keyboard: a cross-hair on the focused picture (photo pixels; it starts
+// at the centre). Shift+arrows move it by a fiftieth of the picture (with
+// Alt, a pixel); Enter or Space fixes the region under it, or, while
+// painting features, paints a dab of the brush there. Plain arrows pan
+// (viewport.js).
+const cursor = { x: -1, y: -1 };
+function cursorPoint() {
+  if (cursor.x < 0 || cursor.x >= state.width || cursor.y >= state.height) {
+    cursor.x = state.width >> 1;
+    cursor.y = state.height >> 1;
+  }
+  return { x: cursor.x, y: cursor.y };
+}
 view.addEventListener('keydown', (ev) => {
-  // Keyboard: Enter/Space fixes the region at the centre of the picture.
-  if ((ev.key === 'Enter' || ev.key === ' ') && state.width) {
+  if (!state.width) return;
+  const arrows = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, -1], ArrowDown: [0, 1] };
+  if (arrows[ev.key] && ev.shiftKey) {
     ev.preventDefault();
+    const p = cursorPoint();
+    const step = ev.altKey ? 1 : Math.max(1, Math.round(Math.max(state.width, state.height) / 50));
+    cursor.x = Math.max(0, Math.min(state.width - 1, p.x + arrows[ev.key][0] * step));
+    cursor.y = Math.max(0, Math.min(state.height - 1, p.y + arrows[ev.key][1] * step));
+    drawMarks();
+  } else if (ev.key === 'Enter' || ev.key === ' ') {
+    ev.preventDefault();
+    const p = cursorPoint();
+    if (painter.isActive()) return painter.dabAt(p);
+    fixClickAt = performance.now();
     timeline.record();
-    fixAt(state.width >> 1, state.height >> 1, 'cycle');
+    fixAt(p.x, p.y, 'cycle');
   }
 });
+view.addEventListener('focus', () => drawMarks());
+view.addEventListener('blur', () => drawMarks());
 $('clear-fixes').addEventListener('click', async () => {
   timeline.record();
   try {
@@ -737,7 +970,7 @@ $('export-png').addEventListener('click', async () => {
   try {
     if (hasWorkingCopy()) status(`Rendering the PNG at ${state.width}×${state.height}…`);
     const r = await call('export', { format: 'png' });
-    download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-wholetone.png`);
+    download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-black-and-white.png`);
   } catch (err) {
     showError(err);
   }
@@ -746,7 +979,7 @@ $('export-svg').addEventListener('click', async () => {
   try {
     if (hasWorkingCopy()) status(`Tracing the SVG at ${state.width}×${state.height}…`);
     const r = await call('export', { format: 'svg' });
-    download(new Blob([r.text], { type: r.mime }), `${baseName()}-wholetone.svg`);
+    download(new Blob([r.text], { type: r.mime }), `${baseName()}-black-and-white.svg`);
   } catch (err) {
     showError(err);
   }
@@ -995,7 +1228,8 @@ async function openStoredPhoto() {
   const seq = ++openSeq;
   let rec;
   try {
-    rec = await loadPhoto();
+    rec = await early.stored;
+    if (rec && rec.error) throw rec.error;
   } catch (err) {
     startupNotes.push(`The stored photo was ignored (${err.message}); showing the sample.`);
     return seq !== openSeq; // the user opened a photo meanwhile: no sample

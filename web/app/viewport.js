@@ -49,9 +49,11 @@ export function initViewport() {
   const imgW = () => view.width,
     imgH = () => view.height;
   function fitScale() {
-    const w = wrap.clientWidth || 1;
-    const maxH = Math.max(240, window.innerHeight * 0.8);
-    return Math.min(w / imgW(), maxH / imgH());
+    // The wrapper's size comes from the page's layout (the picture fills the
+    // space beside or above the controls), not from the picture.
+    const w = wrap.clientWidth || 1,
+      h = wrap.clientHeight || 1;
+    return Math.min(w / imgW(), h / imgH());
   }
   function clampPan() {
     const w = wrap.clientWidth,
@@ -65,8 +67,6 @@ export function initViewport() {
   }
   function layout() {
     const f = fitScale();
-    const height = Math.round(imgH() * f);
-    if (wrap.style.height !== `${height}px`) wrap.style.height = `${height}px`;
     if (fit) scale = f;
     scale = Math.min(MAX_SCALE, Math.max(Math.min(f, 1), scale));
     clampPan();
@@ -349,7 +349,7 @@ export function initViewport() {
   view.addEventListener('keydown', (e) => {
     const d = 0.1 * Math.min(wrap.clientWidth, wrap.clientHeight);
     const moves = { ArrowLeft: [d, 0], ArrowRight: [-d, 0], ArrowUp: [0, d], ArrowDown: [0, -d] };
-    if (moves[e.key]) {
+    if (moves[e.key] && !e.shiftKey) {
       fit = false;
       tx += moves[e.key][0];
       ty += moves[e.key][1];
@@ -381,10 +381,11 @@ export function initViewport() {
     layout();
   }).observe(view, { attributes: true, attributeFilter: ['width', 'height'] });
   new MutationObserver(layout).observe(wrap, { childList: true });
-  let lastWidth = -1; // only width changes matter (layout sets the height)
+  let lastSize = '';
   new ResizeObserver(() => {
-    if (wrap.clientWidth !== lastWidth) {
-      lastWidth = wrap.clientWidth;
+    const size = `${wrap.clientWidth}x${wrap.clientHeight}`;
+    if (size !== lastSize) {
+      lastSize = size;
       layout();
     }
   }).observe(wrap);

@@ -188,6 +188,24 @@
         if (!(value in Protocol.fixValues))
           throw new Error(`fix value must be black, white, free or cycle, not '${value}'`);
         const region = session.fixAt(x, y, Protocol.fixValues[value]);
+        // The picture with the region in its new colour at once (the fix
+        // sets it in the best assignment), then the optimiser carries on.
+        if (view === 'result') {
+          const pixels = session.render('result');
+          send(
+            'frame',
+            0,
+            {
+              width: session.workingWidth(),
+              height: session.workingHeight(),
+              view: 'result',
+              fixed: true,
+              pixels: pixels.buffer,
+            },
+            [pixels.buffer],
+          );
+          lastFrame = now();
+        }
         send('fixed', msg.id, { region, value, fixes: fixList() });
         start();
       },

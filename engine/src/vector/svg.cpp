@@ -167,6 +167,7 @@ SvgOptions svgOptionsFromParams(const ParamSet& params) {
   o.compound = params.getBool("compound-path");
   o.physicalWidthMm = params.get("physical-width");
   o.lineWidth = params.get("line-width");
+  o.whiteBackground = params.getChoice("svg-background") == "white";
   return o;
 }
 

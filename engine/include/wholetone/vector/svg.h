@@ -51,7 +51,7 @@ struct SvgOptions {
   bool millimetreCoordinates = false;
 };
 
-// Reads fill-rule, compound-path, physical-width (group "trace") and
+// Reads fill-rule, compound-path, physical-width, svg-background (group "trace") and
 // line-width (group "post").
 SvgOptions svgOptionsFromParams(const ParamSet& params);
 
