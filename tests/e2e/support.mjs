@@ -6,7 +6,8 @@ import { tmpdir } from 'node:os';
 import path from 'node:path';
 import { startServer } from '../../scripts/serve.mjs';
 
-// options.root serves another folder instead of web/ (e.g. an unpacked tarball).
+// options.root serves another folder instead of web/ (e.g. an unpacked tarball);
+// options.viewport: the window's size ({width, height}; Playwright's 1280x720 if unset).
 // Debian's Chromium, headless, without the background connections this
 // machine's closed network refuses (docs/toolchain.md).
 export const CHROMIUM_ARGS = [
@@ -29,6 +30,7 @@ export async function openApp(t, urlPath = '/', options = {}) {
     headless: true,
     acceptDownloads: true,
     args: CHROMIUM_ARGS,
+    ...(options.viewport ? { viewport: options.viewport } : {}),
   });
   const page = context.pages()[0] ?? (await context.newPage());
   const problems = []; // console errors, page errors, foreign requests

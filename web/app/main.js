@@ -300,6 +300,10 @@ const current = (name) => {
   const c = controls.get(name);
   return Number(enumText(c.spec, name in state.values ? state.values[name] : defaultValue(c.spec)));
 };
+function clearWhys() {
+  for (const el of document.querySelectorAll('.param .why')) el.textContent = '';
+  pendingExplain = null;
+}
 function say(name, text) {
   const el = controls.get(name)?.element.querySelector('.why');
   if (el) el.textContent = text;
@@ -310,6 +314,13 @@ function cannotShow(spec) {
   if (spec.apply === 'export')
     return 'Changes only the downloads (the SVG and the full-size PNG); the picture on screen stays as it is.';
   if (spec.apply === 'load') return 'Applies to the next photo you open.';
+  if (
+    name === 'working-pixels' &&
+    state.width &&
+    current(name) !== 0 &&
+    current(name) >= state.width * state.height
+  )
+    return `No effect on this photo: it has only ${(state.width * state.height).toLocaleString('en')} pixels, so it is optimised at full size.`;
   if ((name === 'w-group' || name === 'p') && !painter.hasFeatures())
     return 'No effect until there are features: paint some (Features) or load a label image.';
   if (
@@ -398,7 +409,7 @@ function onParamChange(name, value, committed) {
   if (sendsAtOnce(spec)) {
     sendBatch[name] = value;
     targetNeedsStrength(name, sendBatch);
-    if (committed) watchChange(Object.keys(sendBatch));
+    if (committed) watchChange([name]);
     if (!sendTimer) sendTimer = requestAnimationFrame(sendNow);
   } else if (committed && resegments(spec)) {
     clearTimeout(segTimer);
@@ -516,6 +527,7 @@ async function afterLoad(loaded, name) {
   applyBrushRadius();
   painter.setOverlaySize(loaded.workingWidth, loaded.workingHeight);
   state.fixes = [];
+  clearWhys();
   await featuresForNewPhoto();
   drawMarks();
   updateFixCount();
@@ -950,6 +962,7 @@ $('preset').addEventListener('change', async (e) => {
       controls.get(pname)?.set(v);
       state.values[pname] = enumText(specOf(pname), v);
     }
+    clearWhys();
     clearError();
     persist();
   } catch (err) {
@@ -1022,6 +1035,7 @@ $('reset').addEventListener('click', async () => {
   for (const [name, c] of controls) if (resetByDefaults(c.spec)) values[name] = defaultValue(c.spec);
   timeline.record();
   if (await applySettings({ values }, 'the defaults')) {
+    clearWhys();
     clearError();
     persist();
   }
