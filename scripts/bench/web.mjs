@@ -1,5 +1,7 @@
 // web.mjs - the studio's speed in Debian's Chromium (a benchmark, not a test),
 // measured through the page's UI as a user would meet it:
+//   page opened: navigation -> the sample's first black-and-white picture
+//   (from performance.timeOrigin; cold and warm);
 //   small photos: photo chosen -> first black-and-white frame on screen
 //   (481x321, 1024x680, mean shift included); slider change -> first updated
 //   frame; the longest main-thread task while optimising; the .wasm + JS size
@@ -144,9 +146,37 @@ await page.addInitScript(() => {
     }).observe(body, { attributes: true, attributeFilter: ['data-frames', 'data-state', 'data-respawns'] });
   });
 });
+// Navigation -> the first black-and-white picture on screen (issue 20): the
+// first frame's data-last-frame is performance.now(), whose origin
+// (performance.timeOrigin) is the navigation's start, so the figure covers
+// the HTML, the scripts, the worker and its wasm, fetching and decoding the
+// sample and segmenting it. The first load is cold (a new profile); the
+// reloads below, after emptying the page's storage (so the sample opens as
+// on a first visit, not the stored photo), are warm (the HTTP cache).
+const firstPicture = async () =>
+  (
+    await page.waitForFunction(() => (window.__frames.length ? window.__frames[0].t : null), null, {
+      timeout: 60000,
+      polling: 20,
+    })
+  ).jsonValue();
+const navigation = { cold: null, warm: [] };
 await page.goto(origin);
+navigation.cold = await firstPicture();
 const waitDone = (timeout = 180000) => page.waitForSelector('body[data-state="done"]', { timeout });
 await waitDone(60000);
+for (let i = 0; i < reps; ++i) {
+  await page.evaluate(async () => {
+    localStorage.clear();
+    await new Promise((resolve) => {
+      const r = indexedDB.deleteDatabase('wholetone');
+      r.onsuccess = r.onerror = r.onblocked = resolve;
+    });
+  });
+  await page.reload();
+  navigation.warm.push(await firstPicture());
+  await waitDone(60000);
+}
 
 // ---- memory: the tab's renderer process, the page's and the worker's JS heaps ----
 const cdp = await context.newCDPSession(page);
@@ -463,6 +493,8 @@ async function abstractionInWorker(file) {
 // ---- the small photos (the old lines) ----
 const rows = []; // {name, value, unit, goal?: number (an upper bound)}
 const row = (name, value, unit, goal) => rows.push({ name, value, unit, goal });
+row('navigation -> first B/W picture, sample 451x300 (cold, new profile)', navigation.cold, 'ms', 1000);
+row(`navigation -> first B/W picture, sample (warm, median of ${reps})`, median(navigation.warm), 'ms', 1000);
 const results = { small: [], large: [], slider: [], longest: [] };
 let abstraction = null;
 if (wants('small')) {

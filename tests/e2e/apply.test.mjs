@@ -90,7 +90,8 @@ test('studio: each control shows how it applies, as the registry says', async (t
     assert.equal(c.apply, spec.apply, c.name);
     assert.equal(c.text, NOTES[spec.apply], c.name);
   }
-  // Only the chosen segmenter's own parameters show.
+  // Only the chosen segmenter's own parameters show (under the Advanced disclosure).
+  await page.click('#advanced > summary');
   const visible = (name) => page.isVisible(`#segment-controls [data-param="${name}"]`);
   assert.equal(await visible('hs'), true);
   assert.equal(await visible('slic-region-size'), false);

@@ -237,7 +237,7 @@ test('studio: a photo above the pixel limit is refused with an offer to downscal
   await waitDone(page);
   const px = await canvasPixels(page, '#view');
   assert.ok(px.width * px.height <= 100000 && px.width > 300, `${px.width}x${px.height}`);
-  assert.match(await page.textContent('#status'), /converged/);
+  assert.match(await page.textContent('#status'), /^Done/);
   assert.deepEqual(problems, []);
 });
 
