@@ -134,6 +134,7 @@ test('studio: views and segmenter choice', async (t) => {
     for (let i = 0; i < c.length; i += 4) if (c[i] === 230 && c[i + 1] === 20 && c[i + 2] === 20) return true;
     return false;
   });
+  await page.click('#advanced > summary'); // the segmentation is under "Advanced"
   await page.selectOption('[data-param="method"] select', 'slic');
   await page.waitForFunction(() => document.body.dataset.regions > 800, null, { timeout: 20000 });
   await page.fill('[data-param="slic-region-size"] input[type=number]', '20');

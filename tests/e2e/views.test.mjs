@@ -214,7 +214,7 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
   assert.ok(lum(light[0]) > 600 && lum(dark[0]) < 150, `${light[0]} -> ${dark[0]}`);
   assert.ok(lum(dark[1]) < lum(light[1]), 'the picture background is darker too');
   await page.reload();
-  await page.waitForSelector('[data-param="method"]'); // the page is up (no need to wait for the run)
+  await page.waitForSelector('[data-param="w-col"]'); // the page is up (no need to wait for the run)
   assert.deepEqual(await bg(), dark);
   assert.equal(await page.getAttribute('#background-toggle', 'aria-pressed'), 'true');
   await page.click('#background-toggle');
@@ -224,7 +224,7 @@ test('views: before/after split, zoom with exact click-to-fix, pan, light/dark b
 
 test('abstraction mode: every style, palette from a reference, exports, bad reference, cancel', async (t) => {
   const { page, problems } = await openApp(t);
-  await page.waitForSelector('[data-param="method"]');
+  await page.waitForSelector('[data-param="w-col"]');
   await page.setInputFiles('#file', path.join(fixtures, 'small.png'));
   await page.waitForFunction(() => document.getElementById('view').width === 64);
   await waitDone(page);
