@@ -160,9 +160,17 @@ const firstPicture = async () =>
       polling: 20,
     })
   ).jsonValue();
-const navigation = { cold: null, warm: [] };
+const navigation = { cold: null, warm: [], stages: [] };
+// The first time each start-up stage was reached (main.js's performance marks), ms from navigation.
+const stages = () =>
+  page.evaluate(() => {
+    const first = (n) => performance.getEntriesByName(n)[0]?.startTime;
+    const t = (n) => (first(n) === undefined ? '?' : first(n).toFixed(0));
+    return `engine ready ${t('wt:engine-ready')}, photo read ${t('wt:photo-read')}, decoded ${t('wt:photo-decoded')}, segmented ${t('wt:segmented')}`;
+  });
 await page.goto(origin);
 navigation.cold = await firstPicture();
+navigation.stages.push(`cold: ${await stages()}, first picture ${navigation.cold.toFixed(0)}`);
 const waitDone = (timeout = 180000) => page.waitForSelector('body[data-state="done"]', { timeout });
 await waitDone(60000);
 for (let i = 0; i < reps; ++i) {
@@ -175,6 +183,7 @@ for (let i = 0; i < reps; ++i) {
   });
   await page.reload();
   navigation.warm.push(await firstPicture());
+  navigation.stages.push(`warm: ${await stages()}, first picture ${navigation.warm.at(-1).toFixed(0)}`);
   await waitDone(60000);
 }
 
@@ -744,6 +753,7 @@ for (const when of Object.keys(bigResults.cancel))
 const problemCounts = new Map();
 for (const p of problems) problemCounts.set(p, (problemCounts.get(p) || 0) + 1);
 for (const [p, n] of problemCounts) console.log(`  problem${n > 1 ? ` (${n} times)` : ''}: ${p}`);
+for (const line of navigation.stages) console.log(`  start-up (ms from navigation): ${line}`);
 mkdirSync(path.join(root, 'bench-results'), { recursive: true });
 const out = path.join(root, 'bench-results', `web-${Date.now()}.json`);
 writeFileSync(

@@ -467,7 +467,9 @@ async function openBytes(bytes, name, restored) {
   status(`Decoding ${name}…`);
   showLoading(`Opening ${name}…`);
   try {
+    performance.mark('wt:photo-read');
     const loaded = await call('load', { bytes: bytes.slice(0) });
+    performance.mark('wt:photo-decoded');
     keepPrevious();
     state.photo = { kind: 'bytes', bytes, name };
     if (restored) storedPhoto = state.photo;
@@ -553,6 +555,7 @@ async function segment(prefix = '') {
   try {
     chart.reset();
     const r = await call('segment', {});
+    performance.mark('wt:segmented');
     firstFrameDue = true;
     armExplain(); // a change that re-segmented: the run that starts now shows its effect
     state.workingWidth = r.workingWidth; // "working-pixels" may have changed
@@ -742,6 +745,7 @@ function updateFixCount() {
 // The first worker is up: build the controls from its registry, apply the
 // saved settings and open the stored photo (or the sample).
 async function startStudio(info) {
+  performance.mark('wt:engine-ready'); // the start-up's stages, for scripts/bench/web.mjs
   state.specs = info;
   buildControls(info);
   abstractMode.build(info);
