@@ -97,7 +97,9 @@
 //   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight}
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
-//                                                   the working size
+//                                                   the working size; `fixed: true` on the
+//                                                   result frame sent right after a fix
+//                                                   (before its `fixed` reply)
 // Coordinates: every x, y in requests and replies (fix, fixed, restore's
 // fixes) is in the photo's pixels, whatever the working size, so fixes
 // survive a change of "working-pixels". Feature maps (setFeatures) may be

@@ -166,7 +166,7 @@ const stages = () =>
   page.evaluate(() => {
     const first = (n) => performance.getEntriesByName(n)[0]?.startTime;
     const t = (n) => (first(n) === undefined ? '?' : first(n).toFixed(0));
-    return `engine ready ${t('wt:engine-ready')}, photo read ${t('wt:photo-read')}, decoded ${t('wt:photo-decoded')}, segmented ${t('wt:segmented')}`;
+    return `head start sent ${t('wt:head-start')}, engine ready ${t('wt:engine-ready')}, photo read ${t('wt:photo-read')}, decoded ${t('wt:photo-decoded')}, segmented ${t('wt:segmented')}`;
   });
 await page.goto(origin);
 navigation.cold = await firstPicture();

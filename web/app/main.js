@@ -154,6 +154,33 @@ function call(type, fields, transfer) {
   return promise;
 }
 
+// A first visit (no saved settings, features or photo, no settings in the
+// link) opens the sample with the defaults: its decoding and segmentation
+// are sent as soon as its bytes are here, before the engine is even up (the
+// worker keeps requests until then), so they run right after the wasm
+// starts instead of after the page has built its controls. openUrl and
+// segment() take these replies instead of asking again.
+early.headStart = (async () => {
+  try {
+    if (localStorage.getItem(STORAGE_KEY) || localStorage.getItem('wholetone-features')) return null;
+  } catch {
+    return null;
+  }
+  if (/^#settings=/.test(location.hash)) return null;
+  const rec = await early.stored;
+  if (rec || !early.sample || openSeq !== 0) return null;
+  const { url } = early.sample;
+  const bytes = await early.sample.bytes;
+  if (openSeq !== 0) return null;
+  performance.mark('wt:head-start');
+  const load = call('load', { bytes: bytes.slice(0) });
+  const seg = call('segment', {});
+  load.catch(() => {});
+  seg.catch(() => {});
+  return { url, bytes, load, segment: seg };
+})().catch(() => null);
+let headStartSegment = null; // the head start's segment reply, for segment()
+
 // ---- cancel -------------------------------------------------------------------
 // Decoding, segmenting and exporting are single calls into the engine that
 // cannot be interrupted from inside (a 40-megapixel mean shift takes minutes).
@@ -463,12 +490,13 @@ async function applyForNextPhoto(spec, value) {
 }
 
 // ---- photo, segmentation, frames ------------------------------------------------
-async function openBytes(bytes, name, restored) {
+async function openBytes(bytes, name, restored, head = null) {
   status(`Decoding ${name}…`);
   showLoading(`Opening ${name}…`);
   try {
     performance.mark('wt:photo-read');
-    const loaded = await call('load', { bytes: bytes.slice(0) });
+    const loaded = await (head ? head.load : call('load', { bytes: bytes.slice(0) }));
+    if (head) headStartSegment = head.segment;
     performance.mark('wt:photo-decoded');
     keepPrevious();
     state.photo = { kind: 'bytes', bytes, name };
@@ -554,7 +582,9 @@ async function segment(prefix = '') {
   status(`${prefix}Segmenting ${w.toLocaleString('en')} × ${h.toLocaleString('en')} …`);
   try {
     chart.reset();
-    const r = await call('segment', {});
+    const head = headStartSegment;
+    headStartSegment = null;
+    const r = await (head || call('segment', {}));
     performance.mark('wt:segmented');
     firstFrameDue = true;
     armExplain(); // a change that re-segmented: the run that starts now shows its effect
@@ -840,6 +870,14 @@ async function openUrl(url) {
   const name = url.split('/').pop();
   showLoading(`Opening ${name}…`);
   try {
+    const headStart = early.headStart;
+    early.headStart = null;
+    const head = headStart ? await headStart : null;
+    if (head && head.url === url && seq === openSeq) {
+      early.sample = null;
+      await openBytes(head.bytes, name, false, head);
+      return;
+    }
     const prefetched = early.sample && early.sample.url === url ? early.sample.bytes : null;
     early.sample = null;
     const bytes = await (prefetched || fetchBytes(url));
