@@ -248,7 +248,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   let changed = 0;
   for (let i = 0; i < modal.data.length; i += 4) changed += modal.data[i] !== photo.data[i];
   assert.ok(changed > 500, `modal colours differ from the photo (${changed} pixels)`);
-  assert.match(await page.textContent('#abstract-status'), /modal: \d+ seeds/);
+  assert.match(await page.textContent('#abstract-numbers'), /modal: \d+ seeds/);
   const [pngDl] = await Promise.all([page.waitForEvent('download'), page.click('#abstract-export-png')]);
   const pngBytes = readFileSync(await pngDl.path());
   assert.deepEqual(decodePng(pngBytes), modal, 'the PNG is the shown result');
@@ -257,7 +257,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   // one-lane result of the same module in node.
   const lanes = await page.evaluate(() => Math.min(8, navigator.hardwareConcurrency || 1));
   if (lanes > 1)
-    assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+    assert.match(await page.textContent('#abstract-numbers'), new RegExp(`grown in ${lanes} lanes`));
   t.diagnostic(`abstraction lanes in the page: ${lanes}`);
   assert.ok(
     Buffer.from(M.abstract(readFileSync(path.join(fixtures, 'small.png')), 'modal', {}).png).equals(pngBytes),
@@ -283,7 +283,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
     await page.selectOption(select, style);
     await waitRuns(page, ++n);
     const img = await canvasPixels(page, '#view');
-    assert.match(await page.textContent('#abstract-status'), new RegExp(`^${style}: `));
+    assert.match(await page.textContent('#abstract-numbers'), new RegExp(`^${style}: `));
     if (style === 'bw')
       assert.ok(
         img.data.every((v, i) => i % 4 === 3 || v === 0 || v === 255),
@@ -298,7 +298,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
       assert.match(dl.suggestedFilename(), new RegExp(`small-flat-colour-regions-${style}\\.svg`));
       // Grown in lanes that traced their own contours: the one-lane SVG exactly.
       if (lanes > 1)
-        assert.match(await page.textContent('#abstract-status'), new RegExp(`grown in ${lanes} lanes`));
+        assert.match(await page.textContent('#abstract-numbers'), new RegExp(`grown in ${lanes} lanes`));
       assert.equal(
         svg,
         M.abstract(readFileSync(path.join(fixtures, 'small.png')), style, {}).svg,
@@ -395,7 +395,7 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   await page.fill('#abstract-controls [data-param=growth-budget] input[type=number]', '1000');
   await page.dispatchEvent('#abstract-controls [data-param=growth-budget] input[type=number]', 'change');
   await waitRuns(page, ++n, 30000);
-  assert.match(await page.textContent('#abstract-status'), /^modal: \d+ seeds/);
+  assert.match(await page.textContent('#abstract-numbers'), /^modal: \d+ seeds/);
   // And back to thresholding, which finishes on the new photo.
   await page.check('input[name=mode][value=threshold]');
   // (If the photo's own segmentation was still running, Cancel went back to the previous photo.)

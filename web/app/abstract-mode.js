@@ -115,12 +115,15 @@ export function initAbstractMode(app) {
       app.clearError();
       if (r.warning) app.showNotice(`Region abstraction: ${r.warning}`);
       const rep = r.report;
+      const secs = ((performance.now() - started) / 1000).toFixed(1);
       status(
-        `${rep.style}: ${rep.seeds.count} seeds, ${rep.regions.beforeFlattening} regions → ` +
-          `${rep.regions.afterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
-          `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
-          `${((performance.now() - started) / 1000).toFixed(2)} s.`,
+        `Done — ${rep.style} look, ${rep.regions.afterFlattening.toLocaleString('en')} regions, ${secs} s.`,
       );
+      $('abstract-numbers').textContent =
+        `${rep.style}: ${rep.seeds.count} seeds, ${rep.regions.beforeFlattening} regions → ` +
+        `${rep.regions.afterFlattening} after flattening, ${rep.pixelsVisited.toLocaleString('en')} pixels ` +
+        `visited (×${rep.averageOverlap.toFixed(0)} overlap)${rep.lanes > 1 ? `, grown in ${rep.lanes} lanes` : ''}, ` +
+        `${((performance.now() - started) / 1000).toFixed(2)} s.`;
       showPalette(rep.palette);
       setState('done');
       document.body.dataset.abstractRuns = String(Number(document.body.dataset.abstractRuns || 0) + 1);
