@@ -138,6 +138,7 @@ const engine = createEngineClient({
   onCrash: (err) => {
     if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);
     status('The engine could not start.');
+    hideLoading();
     showError(`${err.message}. Reload the page to try again.`);
   },
 });
@@ -1345,6 +1346,14 @@ function applyBrushRadius() {
   painter.setRadius(Number($('brush-size').value) * scale);
 }
 $('brush-size').addEventListener('input', applyBrushRadius);
+// The brush's controls say so when they cannot act yet.
+function brushWhy() {
+  $('brush-why').textContent = painter.isActive()
+    ? ''
+    : 'The brush and the eraser act while "Paint features" is on.';
+}
+for (const id of ['brush-size', 'eraser']) $(id).addEventListener('change', brushWhy);
+$('paint-mode').addEventListener('change', brushWhy);
 applyBrushRadius();
 $('show-features').addEventListener('change', (e) => painter.setVisible(e.target.checked));
 $('clear-features').addEventListener('click', async () => {
