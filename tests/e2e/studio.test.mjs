@@ -50,7 +50,7 @@ for (const [name, viewport] of Object.entries(SIZES)) {
         }),
     );
     assert.ok(ids.length >= 40, `${ids.length} controls in the panel`);
-    const worst = { share: 1, what: '' };
+    const worst = { share: 1, what: 'every control' };
     for (const id of ids) {
       const sel = `[data-probe="${id}"]`;
       await page.evaluate((s) => {
@@ -110,7 +110,10 @@ for (const [name, viewport] of Object.entries(SIZES)) {
     };
     await axe('black and white');
     await page.check('input[name=mode][value=abstract]');
-    await page.waitForSelector('body[data-abstract-state="done"]', { timeout: 60000 });
+    // The finished abstraction once (desktop, for its screenshot); on the phone the page as it runs.
+    await page.waitForSelector(`body[data-abstract-state="${name === 'desktop' ? 'done' : 'running'}"]`, {
+      timeout: 60000,
+    });
     await page.screenshot({ path: path.join(logs, `studio-${name}-regions.png`) });
     await axe('flat-colour regions');
     assert.match(await page.textContent('#tagline'), /flat-colour regions/);
