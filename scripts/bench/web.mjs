@@ -166,7 +166,7 @@ const stages = () =>
   page.evaluate(() => {
     const first = (n) => performance.getEntriesByName(n)[0]?.startTime;
     const t = (n) => (first(n) === undefined ? '?' : first(n).toFixed(0));
-    return `head start sent ${t('wt:head-start')}, engine ready ${t('wt:engine-ready')}, photo read ${t('wt:photo-read')}, decoded ${t('wt:photo-decoded')}, segmented ${t('wt:segmented')}`;
+    return `main.js ${t('wt:main')}, stored photo read ${t('wt:stored-read')}, sample fetched ${t('wt:sample-fetched')}, head start sent ${t('wt:head-start')}, engine ready ${t('wt:engine-ready')}, photo read ${t('wt:photo-read')}, decoded ${t('wt:photo-decoded')}, segmented ${t('wt:segmented')}`;
   });
 await page.goto(origin);
 navigation.cold = await firstPicture();

@@ -46,8 +46,18 @@ const STORAGE_KEY = 'wholetone-settings';
 const ADVANCED_KEY = 'wholetone-advanced'; // the "Advanced" disclosure open or shut
 // Started at once, while the worker and its wasm start (issue 20: the first
 // picture under a second): the stored photo (IndexedDB) and the sample.
-const early = { stored: loadPhoto().catch((err) => ({ error: err })), sample: null };
-early.sample = { url: $('sample').value, bytes: fetchBytes($('sample').value) };
+performance.mark('wt:main');
+const early = {
+  stored: loadPhoto().then(
+    (rec) => (performance.mark('wt:stored-read'), rec),
+    (err) => ({ error: err }),
+  ),
+  sample: null,
+};
+early.sample = {
+  url: $('sample').value,
+  bytes: fetchBytes($('sample').value).then((b) => (performance.mark('wt:sample-fetched'), b)),
+};
 early.sample.bytes.catch(() => {}); // reported when used
 async function fetchBytes(url) {
   const res = await fetch(url);
@@ -128,6 +138,8 @@ const count = (name) => {
 // onReady restores photo, parameters, segmentation and fixes in it.
 const engine = createEngineClient({
   workerUrl: new URL('../worker/worker.js', import.meta.url),
+  // The worker boot.js started while the modules loaded, the first time; new ones after.
+  createWorker: (url) => window.wholetoneBoot?.take(url) || new Worker(url),
   respawn: true,
   onReady: (info, restart) => (restart ? restoreEngine() : startStudio(info)),
   onProgress,
