@@ -134,6 +134,7 @@ test('studio: views and segmenter choice', async (t) => {
     for (let i = 0; i < c.length; i += 4) if (c[i] === 230 && c[i + 1] === 20 && c[i + 2] === 20) return true;
     return false;
   });
+  await page.click('#advanced > summary'); // the segmentation is under "Advanced"
   await page.selectOption('[data-param="method"] select', 'slic');
   await page.waitForFunction(() => document.body.dataset.regions > 800, null, { timeout: 20000 });
   await page.fill('[data-param="slic-region-size"] input[type=number]', '20');
@@ -237,7 +238,7 @@ test('studio: a photo above the pixel limit is refused with an offer to downscal
   await waitDone(page);
   const px = await canvasPixels(page, '#view');
   assert.ok(px.width * px.height <= 100000 && px.width > 300, `${px.width}x${px.height}`);
-  assert.match(await page.textContent('#status'), /converged/);
+  assert.match(await page.textContent('#status'), /^Done/);
   assert.deepEqual(problems, []);
 });
 
