@@ -143,11 +143,7 @@ test('registry: every parameter says how it applies, and the studio knows what t
   const names = (f) => params.filter(f).map((p) => p.name);
   // The drift issue 14 names: the whole optimiser group is not one kind.
   assert.ok(names(registry.sendsAtOnce).includes('cooling'));
-  assert.deepEqual(names((p) => p.apply === 'restart').sort(), [
-    'algorithm',
-    'initial-temperature',
-    'seed',
-  ]);
+  assert.deepEqual(names((p) => p.apply === 'restart').sort(), ['algorithm', 'initial-temperature', 'seed']);
   // Segmenters' own parameters show only for their segmenter (slico shares slic's).
   const slic = params.find((p) => p.name === 'slic-region-size');
   assert.ok(registry.belongsToMethod(slic, 'slico') && !registry.belongsToMethod(slic, 'fh'));
