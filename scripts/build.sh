@@ -14,7 +14,10 @@ for target in "$@"; do
       [ -f build/native/CMakeCache.txt ] || cmake -S . -B build/native -DCMAKE_BUILD_TYPE=Release >/dev/null
       cmake --build build/native -j"$jobs" ;;
     asan)
-      [ -f build/asan/CMakeCache.txt ] || cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWT_SANITIZE=ON >/dev/null
+      # -O1 -g1 (line tables): the usual level for ASan, and half the compile
+      # time of -O2 -g (the sanitized tree is built from scratch by every CI run).
+      [ -f build/asan/CMakeCache.txt ] || cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWT_SANITIZE=ON \
+        "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" >/dev/null
       cmake --build build/asan -j"$jobs" ;;
     wasm)
       [ -f build/wasm/CMakeCache.txt ] || emcmake cmake -S . -B build/wasm -DCMAKE_BUILD_TYPE=Release \

@@ -26,7 +26,7 @@ async function canvasPixels(page, selector) {
 
 // Opens `file`, switches to abstraction mode and waits for the first picture.
 async function firstPicture(page, file, width) {
-  await page.waitForSelector('[data-param="method"]');
+  await page.waitForSelector('[data-param="method"]', { state: 'attached' }); // the registry's controls are built
   await page.setInputFiles('#file', file);
   await page.waitForFunction((w) => document.getElementById('view').width === w, width, { timeout: 60000 });
   // The thresholding of the new photo first (the worker does one thing at a time).
@@ -175,11 +175,12 @@ test('progressive: the API calls onPicture per stage; the element draws each pic
 
 test("lanes: --method regiongrowth as the segmenter grows in the lane workers, with the CLI's regions", async (t) => {
   const { page, problems } = await openApp(t);
-  await page.waitForSelector('[data-param="method"]');
+  await page.waitForSelector('[data-param="method"]', { state: 'attached' });
   await page.setInputFiles('#file', path.join(root, 'tests/data/small.png'));
   await page.waitForFunction(() => document.getElementById('view').width === 64);
   await page.waitForSelector('body[data-state="done"]', { timeout: 60000 });
   const before = Number(await page.getAttribute('body', 'data-segmentations'));
+  await page.click('#advanced > summary'); // the segmenter is under the Advanced disclosure
   await page.selectOption('[data-param="method"] select', 'regiongrowth');
   await page.waitForFunction(
     (b) => Number(document.body.dataset.segmentations) > b && document.body.dataset.state === 'done',
