@@ -332,32 +332,39 @@ Result<Abstraction> abstractImageFromLanes(const ImageRGBA8& photo, const ParamS
   return abstractWith(photo, params, style, palette, nullptr, &lanes);
 }
 
-Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& params) {
+namespace {
+
+// The regiongrowth segmenter's pipeline: seeds, ownership by `own` (grown
+// here, or merged from lanes grown elsewhere), flattening into labels.
+template <typename Own>
+Result<LabelImage> regionGrowthLabels(const ImageRGBA8& photo, const ParamSet& params, Own fill) {
   if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
     return invalidArgument("regiongrowth: image has no pixels");
   LabImage lab = toLab(photo);
   auto seeds = placeSeeds(lab, seedParamsFrom(params));
   if (!seeds) return seeds.status();
   Ownership own(photo.width, photo.height);
-  auto regions = growOwnedRegions(lab, seeds.value().seeds, growthParamsFrom(params),
-                                  params.getInt("growth-threads"), own);
-  if (!regions) return regions.status();
+  WT_RETURN_IF_ERROR(fill(lab, seeds.value().seeds, own));
   FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
   return std::move(flat.labels);
 }
 
+}  // namespace
+
+Result<LabelImage> segmentRegionGrowth(const ImageRGBA8& photo, const ParamSet& params) {
+  return regionGrowthLabels(photo, params,
+                            [&](const LabImage& lab, const auto& seeds, Ownership& own) {
+                              return growOwnedRegions(lab, seeds, growthParamsFrom(params),
+                                                      params.getInt("growth-threads"), own)
+                                  .status();
+                            });
+}
+
 Result<LabelImage> segmentRegionGrowthFromLanes(const ImageRGBA8& photo, const ParamSet& params,
                                                 std::vector<GrownLane>& lanes) {
-  if (photo.width <= 0 || photo.height <= 0 || photo.pixels.size() != photo.size() * 4)
-    return invalidArgument("regiongrowth: image has no pixels");
-  LabImage lab = toLab(photo);
-  auto seeds = placeSeeds(lab, seedParamsFrom(params));
-  if (!seeds) return seeds.status();
-  Ownership own(photo.width, photo.height);
-  auto regions = mergeLanes(seeds.value().seeds, photo.width, photo.height, lanes, own);
-  if (!regions) return regions.status();
-  FlatRegions flat = flattenRegions(own.owner(), photo.width, photo.height);
-  return std::move(flat.labels);
+  return regionGrowthLabels(photo, params, [&](const LabImage&, const auto& seeds, Ownership& own) {
+    return mergeLanes(seeds, photo.width, photo.height, lanes, own).status();
+  });
 }
 
 }  // namespace wt
