@@ -355,6 +355,20 @@
               fail(e);
             }
           });
+        // A preview's record joins the report's stages; its picture goes out
+        // as an abstractPicture event (pixels transferred).
+        const showPreview = (rec, pic) => {
+          records.push(rec);
+          send(
+            'abstractPicture',
+            0,
+            Object.assign(
+              { request: msg.id, width: pic.width, height: pic.height, pixels: pic.pixels.buffer },
+              rec,
+            ),
+            [pic.pixels.buffer],
+          );
+        };
         // Stage k; the first runs within this request (an error is its reply).
         const stage = (k) => {
           if (run.cancelled) return;
@@ -378,16 +392,7 @@
               ms: now() - t0,
               lanes: 1,
             };
-            records.push(rec);
-            send(
-              'abstractPicture',
-              0,
-              Object.assign(
-                { request: msg.id, width: p.width, height: p.height, pixels: p.pixels.buffer },
-                rec,
-              ),
-              [p.pixels.buffer],
-            );
+            showPreview(rec, p);
             next(k);
             return;
           }
@@ -410,20 +415,12 @@
               ms: now() - t0,
               lanes,
             };
-            records.push(rec);
             if (!exact) {
-              send(
-                'abstractPicture',
-                0,
-                Object.assign(
-                  { request: msg.id, width: r.width, height: r.height, pixels: r.pixels.buffer },
-                  rec,
-                ),
-                [r.pixels.buffer],
-              );
+              showPreview(rec, r);
               next(k);
               return;
             }
+            records.push(rec);
             abstractRun = null;
             r.report.lanes = lanes;
             r.report.stages = records;
