@@ -41,6 +41,7 @@ add_library(wt_engine STATIC
   src/segment/slic.cpp
   src/segment/quickshift.cpp
   src/segment/metrics.cpp
+  src/segment/cost.cpp
   # threshold: artistic thresholding (Xu & Kaplan 2008)
   src/threshold/region_graph.cpp
   src/threshold/energy.cpp

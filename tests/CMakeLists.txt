@@ -33,6 +33,7 @@ add_executable(wt_tests
   unit/segment/test_quickshift.cpp
   unit/segment/test_segment_quality.cpp
   unit/segment/test_metrics.cpp
+  unit/segment/test_cost.cpp
   # threshold
   unit/threshold/test_region_graph.cpp
   unit/threshold/test_energy.cpp

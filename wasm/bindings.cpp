@@ -600,15 +600,32 @@ class SessionJs {
       return 0;
     });
   }
-  val segment() {
+  val segment() { return segmentWithProgress(val::undefined()); }
+  // segment() calling onProgress(done in [0, 1]) from inside the call
+  // (segment.h SegmentProgress; the worker posts it to the page).
+  val segmentWithProgress(const val& onProgress) {
     return guarded([&] {
-      throwIfError(s_.segment());
+      wt::SegmentProgress hook;
+      if (onProgress.typeOf().as<std::string>() == "function")
+        hook = [&onProgress](double done) { onProgress(done); };
+      else if (!onProgress.isUndefined() && !onProgress.isNull())
+        throwJsError("segmentWithProgress: the progress callback must be a function");
+      throwIfError(s_.segment(hook));
       val o = val::object();
       o.set("regions", s_.graph().numRegions);
       o.set("edges", int(s_.graph().edges.size()));
       o.set("ms", s_.segmentMs());
       return o;
     });
+  }
+  // {seconds, cause}: how long segment() would take now (segment/cost.h;
+  // seconds on one native core of the reference machine).
+  val estimateSegmentation() const {
+    const wt::SegmentEstimate e = s_.estimateSegmentation();
+    val o = val::object();
+    o.set("seconds", e.seconds);
+    o.set("cause", e.cause);
+    return o;
   }
   // The regiongrowth segmenter with its region growth done in the page's
   // lane workers (Module.abstractLane of the working copy, style modal, with
@@ -944,6 +961,8 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("getParam", &SessionJs::getParam)
       .function("applyPreset", &SessionJs::applyPreset)
       .function("segment", &SessionJs::segment)
+      .function("segmentWithProgress", &SessionJs::segmentWithProgress)
+      .function("estimateSegmentation", &SessionJs::estimateSegmentation)
       .function("isSegmented", &SessionJs::isSegmented)
       .function("segmentFromLanes", &SessionJs::segmentFromLanes)
       .function("canSegmentFromLanes", &SessionJs::canSegmentFromLanes)

@@ -51,6 +51,7 @@
 #include <limits>
 #include <vector>
 
+#include "methods.h"
 #include "simd4.h"
 #include "wholetone/core/color.h"
 #include "wholetone/core/detmath.h"
@@ -247,7 +248,9 @@ void meanShiftFilter(const RangePlanes& p, double hs, double hr, Speedup speed,
   const float highD2 = float(kHighDistance2);
   const bool weighted = !p.weight.empty();
 
+  const size_t every = std::max<size_t>(1, n / 256);  // progress steps (methods.h)
   for (size_t i = 0; i < n; ++i) {
+    if (i % every == 0) detail::reportSegmentProgress(0.95 * double(i) / double(n));
     if (speed != Speedup::None && table[i] == 1) continue;
     list.clear();
     const size_t pi = p.at(i);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "wholetone/core/image_io.h"
@@ -31,5 +32,22 @@ void compositeRgbFloat(const ImageRGBA8& photo, std::vector<float>& rgb3);
 // + - * / on floats). About 8x faster than toLab on photos.
 void labPlanes(const ImageRGBA8& photo, std::vector<float>& L, std::vector<float>& A,
                std::vector<float>& B);
+
+// The progress hook of the segment() call running on this thread (segment.h
+// SegmentProgress; set by segment() for its duration, so the segmenters keep
+// their (photo, params) signature). The long loops (mean shift's filtering,
+// QuickShift's density and links) report how far they are, in [0, 1]; it
+// never changes a result. Cheap when no hook is set.
+void reportSegmentProgress(double done);
+class SegmentProgressScope {
+ public:
+  explicit SegmentProgressScope(const std::function<void(double)>* hook);
+  ~SegmentProgressScope();
+  SegmentProgressScope(const SegmentProgressScope&) = delete;
+  SegmentProgressScope& operator=(const SegmentProgressScope&) = delete;
+
+ private:
+  const std::function<void(double)>* previous_;
+};
 
 }  // namespace wt::detail

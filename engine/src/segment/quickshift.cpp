@@ -26,6 +26,7 @@
 #include <limits>
 #include <vector>
 
+#include "methods.h"
 #include "simd4.h"
 #include "wholetone/core/color.h"
 #include "wholetone/segment/segment.h"
@@ -104,6 +105,7 @@ Result<LabelImage> segmentQuickShift(const ImageRGBA8& photo, const ParamSet& pa
   std::vector<float> density(n, 1.0f);  // the pixel itself: exp(0)
   const V4 vInv = splat(inv2s2);
   for (int y = 0; y < h; ++y) {
+    detail::reportSegmentProgress(0.5 * double(y) / double(h));  // density: the first half
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * size_t(w) + size_t(x);
       const V4 Li = splat(fL[i]), ai = splat(fa[i]), bi = splat(fb[i]);
@@ -147,6 +149,7 @@ Result<LabelImage> segmentQuickShift(const ImageRGBA8& photo, const ParamSet& pa
   const V4i iota = {0, 1, 2, 3};
   const int32_t kNone = std::numeric_limits<int32_t>::max();
   for (int y = 0; y < h; ++y) {
+    detail::reportSegmentProgress(0.5 + 0.5 * double(y) / double(h));  // links: the second
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * size_t(w) + size_t(x);
       const float e = density[i];

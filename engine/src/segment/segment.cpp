@@ -205,7 +205,22 @@ Status checkRegionLimit(int64_t numRegions, const ParamSet& params, const std::s
                   " (--max-regions); use larger regions or a smaller image");
 }
 
-Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, SegmentStats* stats) {
+namespace detail {
+namespace {
+thread_local const std::function<void(double)>* tProgress = nullptr;
+}
+void reportSegmentProgress(double done) {
+  if (tProgress && *tProgress) (*tProgress)(std::min(1.0, std::max(0.0, done)));
+}
+SegmentProgressScope::SegmentProgressScope(const std::function<void(double)>* hook)
+    : previous_(tProgress) {
+  tProgress = hook;
+}
+SegmentProgressScope::~SegmentProgressScope() { tProgress = previous_; }
+}  // namespace detail
+
+Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, SegmentStats* stats,
+                           const SegmentProgress& progress) {
   if (photo.width <= 0 || photo.height <= 0)
     return invalidArgument("segment: the image has no pixels (" + std::to_string(photo.width) +
                            "x" + std::to_string(photo.height) + ")");
@@ -224,6 +239,7 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
   if (!run) return invalidArgument("segmenter '" + method + "' is not available in this build");
 
   Stopwatch clock;
+  const detail::SegmentProgressScope scope(&progress);
   LabelImage out;
   if (isFlat(photo)) {
     // A flat image is one region whatever the method (contract of segment.h).
@@ -239,6 +255,7 @@ Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params, Segm
   }
   WT_RETURN_IF_ERROR(checkRegionLimit(out.numRegions, params, "the " + method + " segmentation"));
   if (stats) stats->milliseconds = clock.ms();
+  detail::reportSegmentProgress(1.0);
   return out;
 }
 

@@ -251,7 +251,7 @@ IntImage Session::toWorkingMap(const IntImage& m) const {
   return out;
 }
 
-Status Session::segment() {
+Status Session::segment(const SegmentProgress& progress) {
   if (!hasImage()) return invalidArgument("no photo loaded");
   SegmentTimings t;
   Stopwatch clock;
@@ -269,7 +269,7 @@ Status Session::segment() {
     prevWork = std::move(work_);
     work_ = work.take();
   }
-  Status s = segmentWorkingCopy(t, clock, cpu);
+  Status s = segmentWorkingCopy(t, clock, cpu, nullptr, progress);
   if (!s) {
     if (resized) work_ = std::move(prevWork);
     return s;
@@ -299,8 +299,15 @@ Status Session::segmentFromLanes(std::vector<GrownLane>& lanes) {
   return Status::ok();
 }
 
+SegmentEstimate Session::estimateSegmentation() const {
+  if (!hasImage() || hasGivenLabels()) return {};
+  int w = 0, h = 0;
+  workingSize(photo_.width, photo_.height, int64_t(params_.get("working-pixels")), w, h);
+  return wt::estimateSegmentation(params_, w, h);
+}
+
 Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu,
-                                   std::vector<GrownLane>* lanes) {
+                                   std::vector<GrownLane>* lanes, const SegmentProgress& progress) {
   const ImageRGBA8& work = working();
   auto fits = [&](const IntImage& m) {
     return (m.width == work.width && m.height == work.height) ||
@@ -329,7 +336,7 @@ Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopw
     if (!seg) return seg.status();
     labels = seg.take();
   } else {
-    auto seg = wt::segment(work, params_);
+    auto seg = wt::segment(work, params_, nullptr, progress);
     if (!seg) return seg.status();
     labels = seg.take();
   }

@@ -11,6 +11,7 @@
 // images of 0 pixels give InvalidArgument. Flat images give one region.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "wholetone/core/image.h"
@@ -23,8 +24,15 @@ struct SegmentStats {
   double milliseconds = 0;  // wall time of the segmenter itself
 };
 
+// How far a segmentation is, done in [0, 1], called from inside segment()
+// (the studio shows it for long ones; segment/cost.h says which are long).
+// Mean shift's filtering and QuickShift's two passes report about every
+// 1/256 of their pixels; the fast segmenters report only the end. Calls
+// never change the result.
+using SegmentProgress = std::function<void(double done)>;
+
 Result<LabelImage> segment(const ImageRGBA8& photo, const ParamSet& params,
-                           SegmentStats* stats = nullptr);
+                           SegmentStats* stats = nullptr, const SegmentProgress& progress = {});
 
 // Mean shift segmentation, EDISON-style (Comaniciu & Meer 2002, sections 4-5;
 // engine/src/segment/meanshift.cpp). Joint spatial-range mean-shift filtering

@@ -47,6 +47,8 @@
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 #include "wholetone/core/stopwatch.h"
+#include "wholetone/segment/cost.h"
+#include "wholetone/segment/segment.h"
 #include "wholetone/threshold/anneal.h"
 #include "wholetone/threshold/fixes.h"
 #include "wholetone/threshold/postprocess.h"
@@ -134,8 +136,13 @@ class Session {
   // ---- pipeline -------------------------------------------------------------
   // Segments with the current parameters (or takes the given labels), splits
   // by features, builds the graph and starts a fresh optimisation with the
-  // fixes re-applied by position.
-  Status segment();
+  // fixes re-applied by position. progress: segment.h's hook (how far the
+  // segmenter is, called from inside this call).
+  Status segment(const SegmentProgress& progress = {});
+  // How long segment() would take with the current parameters at the
+  // working size it would use (segment/cost.h; 0 seconds with no photo or
+  // with given labels), so a caller can ask before a long one.
+  SegmentEstimate estimateSegmentation() const;
   // segment() with "method" regiongrowth, its region growth done elsewhere:
   // `lanes` grown (abstract/abstraction.h growAbstractionLane, style modal)
   // from the working copy (working()) with these parameters, e.g. by the
@@ -216,7 +223,8 @@ class Session {
   IntImage toWorkingMap(const IntImage& m) const;
   // `lanes`: the regiongrowth segmenter's growth done elsewhere (segmentFromLanes).
   Status segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu,
-                            std::vector<GrownLane>* lanes = nullptr);
+                            std::vector<GrownLane>* lanes = nullptr,
+                            const SegmentProgress& progress = {});
   bool regionPixel(int region, int& x, int& y) const;
   Status startOptimisation();
   Status applyChanges(const std::vector<std::string>& names);
