@@ -42,6 +42,9 @@
 //                                                   requests that need the segmentation wait
 //                                                   for it; a newer segment or photo wins:
 //                                                   error with superseded: true)
+//   estimateSegment {}                              how long `segment` would take now
+//                                                   (reply `estimate`), so the page can
+//                                                   ask before a long one (issue 21)
 //   anneal     {}                                   start or resume the optimiser
 //   pause      {}                                   stop the optimiser after the current
 //                                                   slice; replies after a `progress`
@@ -121,6 +124,14 @@
 //                                                   (malformed EXIF, ignored: the photo is
 //                                                   used as stored) or null
 //   segmented  {regions, edges, ms, width, height, workingWidth, workingHeight, lanes}
+//   segmentProgress {done}                          id 0, during a `segment` (or a `restore`
+//                                                   that segments): how far the segmenter
+//                                                   is, done in [0, 1], at most every 100 ms
+//   estimate   {seconds, cause}                     segment/cost.h: seconds on one native
+//                                                   core of the reference machine (the page
+//                                                   scales it by what it measures); cause:
+//                                                   the settings that make it long, in the
+//                                                   registry's words
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
 //   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
 //                                                   the working size; `fixed: true` on the
@@ -176,6 +187,7 @@
       'setParams',
       'preset',
       'segment',
+      'estimateSegment',
       'anneal',
       'pause',
       'restart',
@@ -198,6 +210,8 @@
       'ready',
       'loaded',
       'segmented',
+      'segmentProgress',
+      'estimate',
       'progress',
       'frame',
       'fixed',

@@ -89,3 +89,41 @@ export async function assertBw(assert, page, selector) {
   assert.ok(n > 0 && c.black > n / 20 && c.white > n / 20, `${selector}: not blank ${JSON.stringify(c)}`);
   return c;
 }
+
+// Builds a ~40 MP JPEG in the page (the sample drawn large, with grain so the
+// segmenter has real work) and opens it through the file input.
+export async function openHugePhoto(page, width, height) {
+  await page.evaluate(
+    async ([w, h]) => {
+      const img = await createImageBitmap(await (await fetch('samples/chelsea.png')).blob());
+      const c = new OffscreenCanvas(w, h);
+      const ctx = c.getContext('2d');
+      ctx.drawImage(img, 0, 0, w, h);
+      const blob = await c.convertToBlob({ type: 'image/jpeg', quality: 0.92 });
+      const dt = new DataTransfer();
+      dt.items.add(new File([blob], 'huge.jpg', { type: 'image/jpeg' }));
+      const input = document.getElementById('file');
+      input.files = dt.files;
+      input.dispatchEvent(new Event('change'));
+    },
+    [width, height],
+  );
+}
+
+// Clicks the studio's Cancel button and resolves the milliseconds from the
+// click's input event (its timeStamp) to the next frame the page drew: what
+// the user waits for, without the test driver's own latency.
+export async function clickCancelTimed(page, selector = '#cancel') {
+  await page.evaluate((sel) => {
+    window.__cancelLatency = new Promise((resolve) => {
+      const el = document.querySelector(sel);
+      el.addEventListener(
+        'click',
+        (e) => setTimeout(() => requestAnimationFrame(() => resolve(performance.now() - e.timeStamp)), 0),
+        { once: true, capture: true },
+      );
+    });
+  }, selector);
+  await page.click(selector);
+  return Math.round(await page.evaluate(() => window.__cancelLatency));
+}

@@ -78,6 +78,7 @@ export function initAbstractMode(app) {
     const previous = name in values ? values[name] : def;
     if (value === def) delete values[name];
     else values[name] = value;
+    saveState(); // saved as shown, not when the run it starts finishes (issue 21)
     schedule({ name, previous });
   }
   function schedule(change) {
@@ -164,6 +165,7 @@ export function initAbstractMode(app) {
         else values[change.name] = change.previous;
         controls.get(change.name).set(change.previous);
         if (change.name === 'style') showStyleParams();
+        saveState(); // what is shown again
       }
       if (change && change.reference) reference = change.previous;
       showReferenceName();

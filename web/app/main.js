@@ -23,7 +23,7 @@ import { initViewport } from './viewport.js';
 import { initAbstractMode } from './abstract-mode.js';
 import { createFeaturePainter, SWATCHES, checkRle, decodeRle, colourOf } from './features.js';
 import { createHistory } from './history.js';
-import { savePhoto, loadPhoto } from './photo-store.js';
+import { savePhoto, loadPhoto, saveOpening, loadOpening, forgetOpening } from './photo-store.js';
 
 const $ = (id) => document.getElementById(id);
 const view = $('view'),
@@ -54,6 +54,7 @@ const early = {
     (rec) => (performance.mark('wt:stored-read'), rec),
     (err) => ({ error: err }),
   ),
+  opening: loadOpening(), // a file that was still being opened when the page closed
   sample: null,
 };
 early.sample = {
@@ -69,14 +70,47 @@ async function fetchBytes(url) {
 let pendingFixes = null; // fixes from saved settings, applied once their photo is segmented
 let pendingFeatureFixes = null; // fixes by feature from saved settings or a link, likewise
 
+// What the saved settings say of the photo (its name and size, its fixes and
+// fixes by feature) belongs to the adopted photo, the one IndexedDB holds
+// (adoptPhoto). Only while the photo on screen is settled (adopted, its saved
+// fixes applied) is `state` that photo's truth; while a new photo is being
+// opened, or the saved one is not open (not yet, or its opening was
+// cancelled), the part saved before is kept, so a reload finds the stored
+// photo with its own fixes (issue 21: nothing lost).
+let settled = false;
+let savedBound = { photo: null, width: 0, height: 0, fixes: [], featureFixes: [] };
+function boundPart() {
+  if (settled)
+    savedBound = {
+      photo: state.photo ? { name: state.photo.name } : null,
+      width: state.width,
+      height: state.height,
+      fixes: state.fixes,
+      featureFixes: state.featureFixes,
+    };
+  return savedBound;
+}
+// A user's cancel of the saved photo's opening holds it: the next reload
+// offers it instead of opening it again (issue 21: a reload never restarts
+// a run the user cancelled).
+const HELD_KEY = 'wholetone-photo-held';
+function holdSavedPhoto(held) {
+  try {
+    if (held) localStorage.setItem(HELD_KEY, '1');
+    else localStorage.removeItem(HELD_KEY);
+  } catch {
+    /* storage disabled */
+  }
+}
+
 // shown: values on screen that the engine has not answered yet (issue 21:
 // saved as shown, not when a long call lets the engine answer).
 function persist(shown = null) {
   try {
     const abstractValues = abstractMode ? abstractMode.getValues() : null;
-    const saved = shown ? { ...state, values: { ...state.values, ...shown } } : state;
+    const saved = { ...boundPart(), values: shown ? { ...state.values, ...shown } : state.values };
     localStorage.setItem(STORAGE_KEY, serialiseSettings(saved, abstractValues));
-    history.replaceState(null, '', hashFromValues(saved.values, abstractValues, state.featureFixes));
+    history.replaceState(null, '', hashFromValues(saved.values, abstractValues, saved.featureFixes));
   } catch {
     /* storage may be full or disabled: settings still work in this page */
   }
@@ -147,8 +181,9 @@ const engine = createEngineClient({
   // The worker boot.js started while the modules loaded, the first time; new ones after.
   createWorker: (url) => window.wholetoneBoot?.take(url) || new Worker(url),
   respawn: true,
-  onReady: (info, restart) => (restart ? restoreEngine() : startStudio(info)),
+  onReady: (info, restart) => (restart ? restoreEngine(restart) : startStudio(info)),
   onProgress,
+  onSegmentProgress,
   onFrame: drawFrame,
   onAbstractProgress: (msg) =>
     document.dispatchEvent(new CustomEvent('wholetone:abstract-progress', { detail: msg })),
@@ -166,7 +201,7 @@ const engine = createEngineClient({
 // segmentations are counted (document.body.dataset.segmentations, for tests).
 function call(type, fields, transfer) {
   const promise = engine.call(type, fields, transfer);
-  if (LONG_CALLS.has(type)) watchLongCall(promise);
+  if (LONG_CALLS.has(type)) watchLongCall(promise, type);
   if (type === 'segment' || (type === 'restore' && fields.resegment))
     promise.then(
       () => count('segmentations'),
@@ -212,14 +247,14 @@ let headStartSegment = null; // the head start's segment reply, for segment()
 // was cancelled, the segmentation settings it last finished with. The page's
 // own thread never waits on the engine, so it stays usable.
 const LONG_CALLS = new Set(['load', 'setImage', 'segment', 'export', 'exportAbstraction']);
-let longCalls = new Set(),
-  cancelTimer = null; // promises of long calls in flight
-function watchLongCall(promise) {
+let longCalls = new Map(), // promises of long calls in flight -> {type, t0}
+  cancelTimer = null;
+function watchLongCall(promise, type) {
   if (longCalls.size === 0)
     cancelTimer = setTimeout(() => {
       $('cancel').hidden = false;
     }, 250);
-  longCalls.add(promise);
+  longCalls.set(promise, { type, t0: performance.now() });
   const done = () => {
     if (longCalls.delete(promise) && longCalls.size === 0) {
       clearTimeout(cancelTimer);
@@ -228,9 +263,35 @@ function watchLongCall(promise) {
   };
   promise.then(done, done);
 }
+// What a long call in flight is doing, in words (null when none is).
+function busyWith() {
+  const types = engine.inFlight();
+  if (types.includes('load') || types.includes('setImage')) return 'the photo being opened';
+  if (types.includes('segment') || (types.includes('restore') && restoreResegments))
+    return 'the segmentation';
+  if (types.includes('export') || types.includes('exportAbstraction')) return 'the export';
+  return null;
+}
+let restoreResegments = false; // an undo/redo in flight segments again
+// An action asked for while a long call runs waits for it in the worker's
+// queue: the page says so (issue 21: nothing waits silently), and the action
+// says when it is done.
+function sayQueued(action) {
+  const what = busyWith();
+  if (what) status(`${action} will run when ${what} is finished…`);
+  return Boolean(what);
+}
+// Nothing is open (a cancelled first opening): actions say so instead of
+// asking the engine.
+function needPhoto(action) {
+  if (state.photo) return true;
+  status(`Open a photo first: there is nothing to ${action}.`);
+  return false;
+}
 // A newly opened photo replaces the previous one (and its fixes) only once
 // its segmentation has finished; until then Cancel goes back to it.
 function keepPrevious() {
+  settled = false;
   if (!state.previous)
     state.previous = {
       photo: state.photo,
@@ -245,10 +306,14 @@ function keepPrevious() {
 }
 function cancelWork() {
   const segmenting = engine.inFlight().includes('segment');
-  longCalls = new Set();
-  clearTimeout(cancelTimer);
-  $('cancel').hidden = true;
-  engine.cancel();
+  const cancelledOpen = opening; // a photo being opened, if any
+  opening = null;
+  approvedSeg = null; // a long segmentation cancelled is asked for again
+  stopWorker();
+  if (cancelledOpen) {
+    ++openSeq; // its reply, if one was on its way, is not taken
+    if (!cancelledOpen.saved) rememberOpening(null);
+  }
   if (segmenting && state.segmentedWith) {
     // Back to the segmentation settings that last finished (the others are kept).
     for (const [name, c] of controls) {
@@ -260,18 +325,100 @@ function cancelWork() {
     showMethodParams();
     persist();
   }
-  if (state.previous) {
+  if (state.previous && state.previous.photo) {
     previousFeatures(state.previous);
     Object.assign(state, state.previous);
     state.previous = null;
+    settled = true; // the previous photo was adopted
     painter.setOverlaySize(state.workingWidth, state.workingHeight);
     applyBrushRadius();
     drawMarks();
     updateFixCount();
+  } else if (!state.photo || !settled) {
+    // Nothing to go back to: the first photo of this page (the saved one
+    // after a reload, or the very first) was being opened. No photo is
+    // open now; what is stored (the photo, its fixes, features and fixes by
+    // feature) stays as it was, and the photo is offered again.
+    noPhoto();
+    const rec = cancelledOpen?.record || (state.photo === storedPhoto ? storedPhoto : null);
+    if (cancelledOpen?.saved || rec === storedPhoto) holdSavedPhoto(true);
+    if (rec) offerReopen(rec, `Opening ${rec.name} was cancelled${keptText(rec)}.`);
+    hideLoading();
+    status('Cancelled: no photo is open.');
+    count('cancels');
+    return;
   }
   hideLoading();
   status('Cancelled; restoring the previous state…');
   count('cancels');
+}
+// Replaces the worker at once (its calls in flight reject as cancelled).
+function stopWorker() {
+  longCalls = new Map();
+  clearTimeout(cancelTimer);
+  $('cancel').hidden = true;
+  engine.cancel();
+}
+// A new request that supersedes a long call replaces it at once instead of
+// waiting behind it (issue 21: nothing waits silently): a new photo, or a
+// new segmentation, while the engine has been busy for over a second (a
+// shorter call ends sooner than a new worker starts). The new worker is not
+// restored: the photo's opening (or restoreEngine, with the new values)
+// gives it what it needs.
+const SUPERSEDE_AFTER_MS = 1000;
+// How long the oldest long call has run, if every long call in flight is
+// one of types (an export is never dropped for a newer request).
+function supersedable(types) {
+  let ms = 0;
+  for (const c of longCalls.values()) {
+    if (!types.includes(c.type)) return 0;
+    ms = Math.max(ms, performance.now() - c.t0);
+  }
+  return ms;
+}
+let skipRestore = false; // the next worker gets a new photo, not the old state
+let quietRestore = false; // the next restore is a segmentation's replacement: nothing to announce
+function supersedeForPhoto() {
+  if (supersedable(['load', 'setImage', 'segment']) < SUPERSEDE_AFTER_MS) return false;
+  skipRestore = true;
+  clearNotice();
+  stopWorker();
+  call('setParams', { values: state.values }).catch(() => {});
+  count('supersedes');
+  return true;
+}
+// No photo open (a cancelled first opening): the engine gets none either.
+function noPhoto() {
+  state.previous = null;
+  state.photo = null;
+  state.fixes = [];
+  state.featureFixes = [];
+  state.featureIds = [];
+  state.width = state.height = state.workingWidth = state.workingHeight = 0;
+  settled = false;
+  pendingFeatures = readStoredFeatures(); // consumed when the photo was decoded: kept for it
+  if (savedBound.photo)
+    pendingFixes = {
+      fixes: savedBound.fixes,
+      photo: { ...savedBound.photo, width: savedBound.width, height: savedBound.height },
+    };
+  if (savedBound.featureFixes.length) pendingFeatureFixes = savedBound.featureFixes;
+  painter.reset(0, 0); // first: with no size, the overlay is not redrawn at the photo's size
+  painter.setOverlaySize(0, 0);
+  timeline.clear();
+  view.getContext('2d').clearRect(0, 0, view.width, view.height);
+  drawMarks();
+  renderFeatureFixes();
+  updateFixCount();
+  updateFeatureCount();
+  document.body.dataset.state = 'empty';
+}
+// ", with its 2 fixed regions (kept)": what the saved settings hold for rec.
+function keptText(rec) {
+  const b = savedBound;
+  if (!b.photo || b.photo.name !== rec.name) return '';
+  const n = b.fixes.length + b.featureFixes.length;
+  return n ? `; its ${n} fix${n === 1 ? '' : 'es'} and your settings are kept` : '; your settings are kept';
 }
 $('cancel').addEventListener('click', cancelWork);
 
@@ -513,6 +660,19 @@ function revertControls(batch) {
   showMethodParams();
 }
 async function applyAndSegment(batch) {
+  if (state.photo && settled && supersedable(['segment']) >= SUPERSEDE_AFTER_MS) {
+    // A long segmentation replaced at once by one with the new values: a
+    // new worker, which restoreEngine gives the photo, these values and the
+    // fixes (a value it refuses sends it back to the ones that last worked).
+    Object.assign(state.values, batch);
+    persist();
+    quietRestore = true;
+    stopWorker();
+    count('supersedes');
+    status('Segmenting again with the new settings…');
+    document.body.dataset.state = 'segmenting';
+    return;
+  }
   if ((await applyValues(batch)) && state.photo) {
     await segment();
   }
@@ -523,21 +683,41 @@ async function applyForNextPhoto(spec, value) {
 }
 
 // ---- photo, segmentation, frames ------------------------------------------------
-async function openBytes(bytes, name, restored, head = null) {
+// A photo being opened: {record, saved} from its bytes arriving until it is
+// adopted (its segmentation finished), refused or cancelled. saved: it is
+// the stored photo reopened (a reload), whose saved fixes wait for it.
+let opening = null;
+// The file being opened is kept in IndexedDB too, so a reload during its
+// opening can offer it (null: forget it). Writes go in order.
+let openingWrites = Promise.resolve();
+function rememberOpening(rec) {
+  openingWrites = openingWrites.then(() => (rec ? saveOpening(rec) : forgetOpening()));
+}
+// options: saved (the stored photo, reopened), head (the start-up's head
+// start: its load and segment replies), remember (a file the user opened:
+// offered after a reload during its opening).
+async function openBytes(bytes, name, { saved = false, head = null, remember = false } = {}) {
+  if (!head) supersedeForPhoto();
+  if (asking) answerLong('superseded'); // the question was about the previous photo
   status(`Decoding ${name}…`);
   showLoading(`Opening ${name}…`);
+  const record = { kind: 'bytes', bytes, name };
+  const mine = (opening = { record, saved });
+  if (remember) rememberOpening(record);
   try {
     performance.mark('wt:photo-read');
     const loaded = await (head ? head.load : call('load', { bytes: bytes.slice(0) }));
     if (head) headStartSegment = head.segment;
     performance.mark('wt:photo-decoded');
     keepPrevious();
-    state.photo = { kind: 'bytes', bytes, name };
-    if (restored) storedPhoto = state.photo;
+    state.photo = record;
+    if (saved) storedPhoto = state.photo;
     await afterLoad(loaded, name);
     return true;
   } catch (err) {
-    if (isCancelled(err)) return;
+    if (isCancelled(err)) return 'cancelled';
+    if (opening === mine) opening = null;
+    if (remember) rememberOpening(null);
     hideLoading();
     const tooLarge = /above the limit/.test(err.message);
     showError(`${name}: ${err.message}` + (state.photo ? ' — kept the previous photo.' : ''));
@@ -608,17 +788,129 @@ async function afterLoad(loaded, name) {
   const detail = { width: loaded.workingWidth, height: loaded.workingHeight, pixels: loaded.pixels };
   document.dispatchEvent(new CustomEvent('wholetone:photo', { detail }));
 }
+// ---- long segmentations (issue 21: no allowed setting hangs the page) -----
+// Before each segmentation the engine estimates its time (segment/cost.h,
+// request estimateSegment). One estimated above ASK_ABOVE_S is asked for
+// first: run it (with progress and Cancel), or keep the settings that last
+// worked. The estimate is the reference machine's native time, so it is
+// scaled by what this page measured (segRate: measured / estimated, over
+// the segmentations long enough to tell). A reload asks again: the answer
+// is not saved, so a reload never starts a long run by itself.
+const ASK_ABOVE_S = 10;
+let segRate = 1.5; // wasm in a browser against the native reference, until measured
+let estimated = null; // {seconds} of the segmentation about to run, scaled
+let approvedSeg = null; // the segmentation settings the user said to run
+let segmenting = null; // {what, t0} while a segmentation runs (its progress)
+let asking = null; // {resolve} while the question is on screen
+const segValuesKey = () =>
+  JSON.stringify(
+    [...controls]
+      .filter(([, c]) => resegments(c.spec))
+      .map(([name, c]) => [name, name in state.values ? state.values[name] : c.spec.default]),
+  );
+async function mayRunSegmentation() {
+  for (;;) {
+    const est = await call('estimateSegment', {});
+    const seconds = est.seconds * segRate;
+    estimated = { seconds: est.seconds };
+    // Approved for these settings, this photo and this working size.
+    const key = `${segValuesKey()} ${state.photo?.name} ${est.cause}`;
+    if (seconds <= ASK_ABOVE_S || approvedSeg === key) return true;
+    const answer = await askLongSegmentation(seconds, est.cause);
+    if (answer === 'run') {
+      approvedSeg = key;
+      return true;
+    }
+    if (answer !== 'keep') return false;
+    await keepLastSegmentation();
+  }
+}
+function durationText(s) {
+  if (s < 90) return `${Math.round(s)} seconds`;
+  if (s < 5400) return `${Math.round(s / 60)} minutes`;
+  return `${(s / 3600).toFixed(1)} hours`;
+}
+function askLongSegmentation(seconds, cause) {
+  if (asking) asking.resolve('superseded');
+  $('long-text').textContent =
+    `This segmentation would take about ${durationText(seconds)} (${cause}). ` +
+    'Run it, or keep the settings that last worked?';
+  $('long-keep').textContent = state.segmentedWith ? 'Keep the last settings' : 'Use the default settings';
+  $('long-offer').hidden = false;
+  hideLoading();
+  status(`Waiting for your answer: a segmentation of about ${durationText(seconds)}.`);
+  document.body.dataset.state = 'asking';
+  return new Promise((resolve) => {
+    asking = { resolve };
+  });
+}
+function answerLong(answer) {
+  const a = asking;
+  asking = null;
+  $('long-offer').hidden = true;
+  if (a) a.resolve(answer);
+}
+$('long-run').addEventListener('click', () => answerLong('run'));
+$('long-keep').addEventListener('click', () => answerLong('keep'));
+// The segmentation settings back to those that last finished (or the
+// defaults when none has, e.g. long settings saved before a reload).
+async function keepLastSegmentation() {
+  const batch = {};
+  for (const [name, c] of controls) {
+    if (!resegments(c.spec)) continue;
+    const want =
+      state.segmentedWith && name in state.segmentedWith ? state.segmentedWith[name] : c.spec.default;
+    const have = name in state.values ? state.values[name] : c.spec.default;
+    if (enumText(c.spec, want) !== enumText(c.spec, have)) batch[name] = want;
+  }
+  await call('setParams', { values: batch });
+  for (const [name, v] of Object.entries(batch)) {
+    const c = controls.get(name);
+    if (enumText(c.spec, v) === enumText(c.spec, c.spec.default)) delete state.values[name];
+    else state.values[name] = v;
+    c.set(v);
+  }
+  showMethodParams();
+  persist();
+}
+// A segmentation's progress: the status says how far it is and, once it
+// can tell, how long is left.
+function onSegmentProgress(msg) {
+  if (!segmenting) return;
+  const pct = Math.round(msg.done * 100);
+  const elapsed = (performance.now() - segmenting.t0) / 1000;
+  const left = msg.done > 0.05 ? (elapsed * (1 - msg.done)) / msg.done : null;
+  status(
+    `${segmenting.what} … ${pct} %` + (left !== null && left > 5 ? `, about ${durationText(left)} left` : ''),
+  );
+  document.body.dataset.segmentProgress = String(pct);
+}
+function calibrate(ms) {
+  const est = estimated;
+  estimated = null;
+  if (!est || !(est.seconds > 0.2) || !(ms > 0)) return;
+  const rate = ms / 1000 / est.seconds;
+  segRate = Math.min(10, Math.max(0.3, 0.5 * segRate + 0.5 * rate));
+}
 async function segment(prefix = '') {
   const t0 = performance.now();
   document.body.dataset.state = 'segmenting';
   const w = state.workingWidth || state.width,
     h = state.workingHeight || state.height;
-  status(`${prefix}Segmenting ${w.toLocaleString('en')} × ${h.toLocaleString('en')} …`);
+  const what = `${prefix}Segmenting ${w.toLocaleString('en')} × ${h.toLocaleString('en')}`;
+  status(`${what} …`);
   try {
-    chart.reset();
     const head = headStartSegment;
     headStartSegment = null;
-    const r = await (head || call('segment', {}));
+    if (!head && !(await mayRunSegmentation())) return; // a newer photo or question took over
+    document.body.dataset.state = 'segmenting';
+    status(`${what} …`);
+    chart.reset();
+    segmenting = { what, t0: performance.now() };
+    const r = await (head || call('segment', {})).finally(() => {
+      segmenting = null;
+    });
+    calibrate(r.ms);
     performance.mark('wt:segmented');
     firstFrameDue = true;
     armExplain(); // a change that re-segmented: the run that starts now shows its effect
@@ -662,6 +954,7 @@ async function segment(prefix = '') {
     failedRestores = 0; // this photo segments: worth restoring after a crash
     state.previous = null; // the new photo is adopted
     adoptPhoto();
+    settle();
     document.body.dataset.regions = r.regions;
     document.body.dataset.segmentMs = (performance.now() - t0).toFixed(1);
     if (state.view !== 'result') await call('view', { view: state.view }).then(drawFrame);
@@ -720,6 +1013,10 @@ function coolingShare(p) {
 function onProgress(p) {
   chart.add(p);
   document.body.dataset.chartPoints = String(chart.length);
+  // A report the optimiser sent before the engine took up a long call (a
+  // photo, a segmentation) does not overwrite what the page says it is
+  // doing: the status never says "Done" while the engine is busy.
+  if (busyWith()) return;
   const e = p.best;
   const phase = p.done
     ? 'converged'
@@ -822,6 +1119,7 @@ function updateFixCount() {
     (n ? `${n} fixed region${n > 1 ? 's' : ''} (marked with red rings).` : 'No fixed regions.') +
     (byFeature ? ` Fixed by feature: ${byFeature}.` : '');
   document.body.dataset.featureFixes = JSON.stringify(state.featureFixes);
+  document.body.dataset.photo = state.photo?.name ?? ''; // for tests: the photo shown
 }
 // Fixing by feature (issue 17; the paper's fixed foreground): every region of
 // the feature keeps the colour, through re-segmentations too. record: an
@@ -897,6 +1195,14 @@ async function startStudio(info) {
   try {
     const text = localStorage.getItem(STORAGE_KEY);
     if (text) stored = parseSettings(text, info);
+    if (stored && stored.photo)
+      savedBound = {
+        photo: { name: stored.photo.name },
+        width: stored.photo.width,
+        height: stored.photo.height,
+        fixes: stored.fixes,
+        featureFixes: stored.featureFixes,
+      };
   } catch (err) {
     startupNotes.push(`The saved settings were ignored: ${err.message}.`);
   }
@@ -917,7 +1223,9 @@ async function startStudio(info) {
     if (chosen.featureFixes.length) pendingFeatureFixes = chosen.featureFixes;
   }
   pendingFeatures = readStoredFeatures();
+  const offered = offerUnfinishedOpening(); // shown while the saved photo opens
   if (!(await openStoredPhoto())) await openUrl($('sample').value);
+  await offered;
   showStartupNotes();
 }
 // A new worker after a crash or a cancel: restore photo, parameters,
@@ -925,7 +1233,12 @@ async function startStudio(info) {
 // A photo that crashes the engine every time would restart it forever: after
 // two restores in a row that failed, the new engine is left empty.
 let failedRestores = 0;
-async function restoreEngine() {
+async function restoreEngine(restart = { reason: 'crash' }) {
+  if (skipRestore) {
+    skipRestore = false; // a new photo took over (supersedeForPhoto)
+    document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: {} }));
+    return;
+  }
   if (failedRestores >= 2) {
     status('The engine was restarted without your photo.');
     showError('Restoring your work failed twice (the engine crashed again); open a photo to go on.');
@@ -934,8 +1247,20 @@ async function restoreEngine() {
   }
   try {
     // The parameters first, so the photo is decoded and its working copy
-    // made as before (orientation, working size).
-    await call('setParams', { values: state.values });
+    // made as before (orientation, working size). Refused (new values that
+    // replaced a long segmentation): back to the ones that last worked.
+    let refused = null;
+    try {
+      await call('setParams', { values: state.values });
+    } catch (err) {
+      if (isCancelled(err) || !state.segmentedWith) throw err;
+      refused = `${err.message}; back to the settings that last worked.`;
+      state.values = { ...state.segmentedWith };
+      for (const [name, c] of controls) c.set(name in state.values ? state.values[name] : c.spec.default);
+      showMethodParams();
+      persist();
+      await call('setParams', { values: state.values });
+    }
     let loaded = null; // the photo as the new worker decoded it
     if (state.photo?.kind === 'bytes') loaded = await call('load', { bytes: state.photo.bytes.slice(0) });
     else if (state.photo)
@@ -958,17 +1283,37 @@ async function restoreEngine() {
     if (state.photo) {
       const featureFixes = state.featureFixes; // the new engine has none yet
       if (painter.hasFeatures()) await pushFeatures();
-      document.body.dataset.regions = (await call('segment', {})).regions;
+      if (!(await mayRunSegmentation())) return; // a newer photo took over
+      segmenting = { what: `Restoring ${state.photo.name}: segmenting`, t0: performance.now() };
+      const r = await call('segment', {}).finally(() => {
+        segmenting = null;
+      });
+      calibrate(r.ms);
+      document.body.dataset.regions = r.regions;
       for (const f of featureFixes) await call('fixFeature', f);
       state.featureFixes = featureFixes;
       renderFeatureFixes();
       updateFixCount();
       for (const f of state.fixes) await call('fix', f);
       if (state.view !== 'result') drawFrame(await call('view', { view: state.view }));
+      // It segments: adopted, as a finished opening would be.
+      state.previous = null;
+      adoptPhoto();
+      settle();
     }
     failedRestores = 0;
-    clearError();
-    status('The engine was restarted; your work is restored.');
+    if (refused) showError(refused);
+    else clearError();
+    // Say what is back (issue 21: never "restored" over an empty engine).
+    const n = state.fixes.length + state.featureFixes.length;
+    const what = state.photo
+      ? `${state.photo.name} is back${n ? ` with its ${n} fix${n === 1 ? '' : 'es'}` : ''}.`
+      : 'no photo is open.';
+    // In the notice line: the status line goes on with what the optimiser does.
+    const said = restart.reason === 'cancel' ? `Cancelled; ${what}` : `The engine was restarted; ${what}`;
+    if (quietRestore) quietRestore = false;
+    else if (state.photo) showNotice(said);
+    else status(said);
     count('respawns');
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: { photo: restored } }));
   } catch (err) {
@@ -992,7 +1337,7 @@ async function openUrl(url) {
     const head = headStart ? await headStart : null;
     if (head && head.url === url && seq === openSeq) {
       early.sample = null;
-      await openBytes(head.bytes, name, false, head);
+      await openBytes(head.bytes, name, { head });
       return;
     }
     const prefetched = early.sample && early.sample.url === url ? early.sample.bytes : null;
@@ -1006,13 +1351,17 @@ async function openUrl(url) {
 }
 async function openFile(file) {
   if (!file) return;
+  hideReopen();
   const seq = ++openSeq;
   showLoading(`Opening ${file.name}…`);
   const bytes = await file.arrayBuffer();
-  if (seq === openSeq) await openBytes(bytes, file.name);
+  if (seq === openSeq) await openBytes(bytes, file.name, { remember: true });
 }
 
-$('sample').addEventListener('change', (e) => openUrl(e.target.value));
+$('sample').addEventListener('change', (e) => {
+  hideReopen();
+  openUrl(e.target.value);
+});
 $('file').addEventListener('change', (e) => {
   const f = e.target.files[0];
   e.target.value = ''; // choosing the same file again (e.g. after Cancel) opens it again
@@ -1131,9 +1480,28 @@ $('preset').addEventListener('change', async (e) => {
     showError(err);
   }
 });
+// The view comes back after a reload (issue 21: saved as shown); the worker
+// is told after the first segmentation (segment()).
+const VIEW_KEY = 'wholetone-view';
+try {
+  const saved = localStorage.getItem(VIEW_KEY);
+  const radio = saved && document.querySelector(`input[name=view][value="${CSS.escape(saved)}"]`);
+  if (radio) {
+    radio.checked = true;
+    state.view = saved;
+  }
+} catch {
+  /* storage disabled */
+}
 for (const r of document.querySelectorAll('input[name=view]')) {
   r.addEventListener('change', async () => {
     state.view = r.value;
+    try {
+      localStorage.setItem(VIEW_KEY, r.value);
+    } catch {
+      /* storage disabled */
+    }
+    if (!state.photo) return; // drawn when a photo is open
     try {
       drawFrame(await call('view', { view: r.value }));
     } catch (err) {
@@ -1141,24 +1509,25 @@ for (const r of document.querySelectorAll('input[name=view]')) {
     }
   });
 }
-$('export-png').addEventListener('click', async () => {
+// Exports: at the photo's full size; one asked for during a long call says
+// it waits for it, and a Cancel that drops it says so.
+async function exportPicture(format) {
+  if (!needPhoto('export')) return;
+  const kind = format.toUpperCase();
   try {
-    if (hasWorkingCopy()) status(`Rendering the PNG at ${state.width}×${state.height}…`);
-    const r = await call('export', { format: 'png' });
-    download(new Blob([r.bytes], { type: r.mime }), `${baseName()}-black-and-white.png`);
+    if (!sayQueued(`The ${kind} export`) && hasWorkingCopy())
+      status(`${format === 'png' ? 'Rendering' : 'Tracing'} the ${kind} at ${state.width}×${state.height}…`);
+    const r = await call('export', { format });
+    const name = `${baseName()}-black-and-white.${format}`;
+    download(new Blob([format === 'png' ? r.bytes : r.text], { type: r.mime }), name);
+    if (!busyWith()) status(`Exported ${name}.`);
   } catch (err) {
-    showError(err);
+    if (isCancelled(err)) showNotice(`The ${kind} export was cancelled.`);
+    else showError(err);
   }
-});
-$('export-svg').addEventListener('click', async () => {
-  try {
-    if (hasWorkingCopy()) status(`Tracing the SVG at ${state.width}×${state.height}…`);
-    const r = await call('export', { format: 'svg' });
-    download(new Blob([r.text], { type: r.mime }), `${baseName()}-black-and-white.svg`);
-  } catch (err) {
-    showError(err);
-  }
-});
+}
+$('export-png').addEventListener('click', () => exportPicture('png'));
+$('export-svg').addEventListener('click', () => exportPicture('svg'));
 $('export-settings').addEventListener('click', () => {
   download(
     new Blob([settingsFileText()], { type: 'application/json' }),
@@ -1410,8 +1779,21 @@ let storedPhoto = null;
 function adoptPhoto() {
   if (state.photo && state.photo !== storedPhoto) {
     storedPhoto = state.photo;
-    savePhoto(state.photo);
+    const photo = state.photo;
+    openingWrites = openingWrites.then(() => savePhoto(photo)); // before the opening copy is forgotten
   }
+}
+// The photo on screen is adopted and its saved fixes applied: from now on
+// the saved settings follow `state` (boundPart), and a file kept while it
+// was being opened is forgotten.
+function settle() {
+  if (!state.photo) return;
+  const wasOpening = opening;
+  opening = null;
+  settled = true;
+  holdSavedPhoto(false);
+  if (wasOpening && !wasOpening.saved) rememberOpening(null);
+  persist();
 }
 async function openStoredPhoto() {
   const seq = ++openSeq;
@@ -1425,24 +1807,96 @@ async function openStoredPhoto() {
   }
   if (seq !== openSeq) return true;
   if (!rec) return false;
-  if (rec.kind === 'bytes') {
-    if (await openBytes(rec.bytes, rec.name, true)) return true;
-  } else {
-    try {
-      const loaded = await call('setImage', {
-        pixels: rec.pixels.slice(0),
-        width: rec.width,
-        height: rec.height,
-      });
-      state.photo = storedPhoto = rec;
-      await afterLoad(loaded, rec.name);
-      return true;
-    } catch {
-      /* fall through to the sample */
-    }
+  storedPhoto = rec;
+  let held = false;
+  try {
+    held = localStorage.getItem(HELD_KEY) === '1';
+  } catch {
+    /* storage disabled */
   }
+  if (held) {
+    // Its opening was cancelled before the reload: offered, not opened again.
+    status('No photo is open.');
+    hideLoading();
+    document.body.dataset.state = 'empty';
+    offerReopen(rec, `${rec.name} was not opened again, because its opening was cancelled${keptText(rec)}.`);
+    return true;
+  }
+  const opened = await openRecord(rec, { saved: true });
+  if (opened) return true;
   startupNotes.push(`The stored photo ${rec.name} could not be opened; showing the sample.`);
   return false;
+}
+// Opens a stored record (the saved photo, or one offered again): true, or
+// 'cancelled', or false when the engine refused it.
+async function openRecord(rec, { saved = false, remember = false } = {}) {
+  if (rec.kind === 'bytes') return openBytes(rec.bytes, rec.name, { saved, remember });
+  status(`Opening ${rec.name}…`);
+  showLoading(`Opening ${rec.name}…`);
+  supersedeForPhoto();
+  const mine = (opening = { record: rec, saved });
+  try {
+    const loaded = await call('setImage', {
+      pixels: rec.pixels.slice(0),
+      width: rec.width,
+      height: rec.height,
+    });
+    keepPrevious();
+    state.photo = rec;
+    if (saved) storedPhoto = rec;
+    await afterLoad(loaded, rec.name);
+    return true;
+  } catch (err) {
+    if (isCancelled(err)) return 'cancelled';
+    if (opening === mine) opening = null;
+    hideLoading();
+    showError(`${rec.name}: ${err.message}`);
+    return false;
+  }
+}
+// A photo the page did not open (its opening cancelled, or still going on
+// when the page was closed), offered again: "Open it" opens it, "Not now"
+// lets it go (a file that was still opening is forgotten; the saved photo
+// stays saved).
+let reopenRecord = null;
+function offerReopen(rec, text) {
+  reopenRecord = rec;
+  $('reopen-text').textContent = text;
+  $('reopen-offer').hidden = false;
+}
+function hideReopen() {
+  reopenRecord = null;
+  $('reopen-offer').hidden = true;
+}
+$('reopen').addEventListener('click', () => {
+  const rec = reopenRecord;
+  hideReopen();
+  if (!rec) return;
+  ++openSeq;
+  holdSavedPhoto(false);
+  const saved = rec === storedPhoto;
+  openRecord(rec, { saved, remember: !saved });
+});
+$('reopen-dismiss').addEventListener('click', () => {
+  const rec = reopenRecord;
+  hideReopen();
+  if (rec && rec !== storedPhoto) rememberOpening(null);
+  if (!state.photo) status('No photo is open: open one, or choose a sample.');
+});
+// A file that was still being opened when the page closed: offered beside
+// the photo that came back (unless it is that photo).
+async function offerUnfinishedOpening() {
+  const [rec, stored] = await Promise.all([early.opening, early.stored]);
+  if (!rec) return;
+  const last = stored && !stored.error ? stored : null;
+  const same =
+    last &&
+    last.name === rec.name &&
+    last.kind === rec.kind &&
+    (rec.kind === 'bytes' ? last.bytes.byteLength === rec.bytes.byteLength : true);
+  if (same) return rememberOpening(null);
+  if (reopenRecord) return; // the saved photo's own offer comes first
+  offerReopen(rec, `${rec.name} was still being opened when the page was closed.`);
 }
 function showStartupNotes() {
   if (startupNotes.length) showError(startupNotes.splice(0).join(' '));
@@ -1567,7 +2021,10 @@ async function restoreState(s) {
       : null;
   }
   if (fields.resegment) chart.reset();
-  const r = await call('restore', fields);
+  restoreResegments = fields.resegment;
+  const r = await call('restore', fields).finally(() => {
+    restoreResegments = false;
+  });
   state.values = { ...s.values };
   setControls(diff);
   state.fixes = s.fixes.map((f) => ({ ...f }));
@@ -1595,11 +2052,16 @@ const timeline = createHistory({
   },
 });
 function runHistory(kind) {
+  if (!needPhoto(kind)) return;
+  sayQueued(kind === 'undo' ? 'Undo' : 'Redo');
   timeline[kind]().then(
     (done) => {
       if (done) status(kind === 'undo' ? 'Undone.' : 'Redone.');
     },
-    (err) => !isCancelled(err) && showError(`${kind} failed: ${err.message}`),
+    (err) =>
+      isCancelled(err)
+        ? showNotice(`${kind === 'undo' ? 'Undo' : 'Redo'} was cancelled.`)
+        : showError(`${kind} failed: ${err.message}`),
   );
 }
 $('undo').addEventListener('click', () => runHistory('undo'));

@@ -1,12 +1,17 @@
 // photo-store.js - the last photo in IndexedDB, so a reload reopens it
-// instead of the sample. One record: {kind: 'bytes', name, bytes} (an encoded
+// instead of the sample, and the photo being opened, so a reload during its
+// opening can offer it (issue 21: nothing lost). Two records, 'last' (the
+// adopted photo: its segmentation finished) and 'opening' (a file still
+// being opened, gone once it is adopted, refused or cancelled), each
+// {kind: 'bytes', name, bytes} (an encoded
 // file) or {kind: 'pixels', name, width, height, pixels} (RGBA, e.g. a
 // downscaled photo). Saving is best effort (private windows, quotas);
 // loading validates the record and throws with a message when it is
 // malformed, so the page can fall back to the sample.
 const DB = 'wholetone',
   STORE = 'photo',
-  KEY = 'last';
+  KEY = 'last',
+  OPENING = 'opening';
 const MAX_BYTES = 512 << 20;
 
 function open() {
@@ -62,7 +67,7 @@ export function checkPhotoRecord(r) {
 }
 
 // Resolves true when stored, false when the browser refused (never rejects).
-export async function savePhoto(photo) {
+export async function savePhoto(photo, key = KEY) {
   try {
     const rec =
       photo.kind === 'bytes'
@@ -74,7 +79,7 @@ export async function savePhoto(photo) {
             height: photo.height,
             pixels: photo.pixels.slice(0),
           };
-    await run('readwrite', (s) => s.put(rec, KEY));
+    await run('readwrite', (s) => s.put(rec, key));
     return true;
   } catch {
     return false;
@@ -82,15 +87,19 @@ export async function savePhoto(photo) {
 }
 // Resolves the stored photo or null; rejects (with a message) when the
 // record is malformed or the database cannot be read.
-export async function loadPhoto() {
-  const r = await run('readonly', (s) => s.get(KEY));
+export async function loadPhoto(key = KEY) {
+  const r = await run('readonly', (s) => s.get(key));
   if (r === undefined) return null;
   return checkPhotoRecord(r);
 }
-export async function forgetPhoto() {
+export async function forgetPhoto(key = KEY) {
   try {
-    await run('readwrite', (s) => s.delete(KEY));
+    await run('readwrite', (s) => s.delete(key));
   } catch {
     /* nothing to forget */
   }
 }
+// The photo being opened: the same record under its own key.
+export const saveOpening = (photo) => savePhoto(photo, OPENING);
+export const loadOpening = () => loadPhoto(OPENING).catch(() => null);
+export const forgetOpening = () => forgetPhoto(OPENING);

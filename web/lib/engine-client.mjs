@@ -20,6 +20,7 @@
 //                              // restart: null for the first worker, else
 //                              // {reason: 'cancel' | 'crash', error}
 //     onProgress(p),      // the optimiser's progress (protocol `progress`)
+//     onSegmentProgress(e),  // {done} how far a running segmentation is (0..1)
 //     onFrame(frame),     // a picture the optimiser pushed (`frame`, id 0)
 //     onAbstractProgress(e),  // {request, done, total} while `abstract` runs
 //     onAbstractPicture(e),   // {request, stage, of, exact, budget, ms, width,
@@ -189,6 +190,7 @@ export function createEngineClient(options = {}) {
     }
     if (msg.id === 0) {
       if (msg.type === 'progress') return notify('onProgress', msg);
+      if (msg.type === 'segmentProgress') return notify('onSegmentProgress', msg);
       if (msg.type === 'frame') return notify('onFrame', msg);
       if (msg.type === 'abstractProgress') return notify('onAbstractProgress', msg);
       if (msg.type === 'abstractPicture') return notify('onAbstractPicture', msg);

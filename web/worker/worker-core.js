@@ -52,6 +52,17 @@
     let photoGen = 0; // counts photos, so a lane result never meets another photo
     let lanesBroken = false; // a lane worker could not run: one lane from then on
 
+    // session.segment() in this worker, posting `segmentProgress` (how far
+    // the segmenter is) at most every 100 ms from inside the call.
+    function segmentHere() {
+      let last = now();
+      return session.segmentWithProgress((done) => {
+        const t = now();
+        if (t - last < 100) return;
+        last = t;
+        send('segmentProgress', 0, { done });
+      });
+    }
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
     }
@@ -164,6 +175,11 @@
         // Segment and load parameters wait for the next segment or photo.
         if (session.isSegmented() && rerunsOptimiser(values)) start();
       },
+      // segment/cost.h: how long `segment` would take with the current
+      // parameters (the page asks before a long one).
+      estimateSegment(msg) {
+        send('estimate', msg.id, session.estimateSegmentation());
+      },
       preset(msg) {
         session.applyPreset(String(msg.name));
         send('ok', msg.id);
@@ -185,7 +201,7 @@
         };
         if (lanes <= 1) {
           try {
-            finish(session.segment(), 1);
+            finish(segmentHere(), 1);
           } finally {
             settleSegment(gen);
           }
@@ -227,7 +243,7 @@
             try {
               if (e && e.laneWorkerFailed && !stale()) {
                 lanesBroken = true;
-                finish(session.segment(), 1);
+                finish(segmentHere(), 1);
                 settleSegment(gen);
                 return;
               }
@@ -562,7 +578,7 @@
             msg.features.width,
             msg.features.height,
           );
-        if (msg.resegment || !session.isSegmented()) session.segment();
+        if (msg.resegment || !session.isSegmented()) segmentHere();
         session.clearFixes();
         for (const f of featureFixes) session.fixFeature(f.feature, Protocol.fixValues[f.value]);
         for (const f of fixes)

@@ -1,0 +1,102 @@
+// Issue 21 in the browser: no allowed setting hangs the page. A
+// segmentation the engine estimates as long (segment/cost.h; here mean
+// shift with speed-up "none" and a spatial bandwidth of 96, minutes on the
+// sample) is asked for first, a reload asks again instead of running it,
+// "Run it" shows progress and can be cancelled, an export asked for
+// meanwhile says it waits, and a new photo replaces the long run at once.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openApp, clickCancelTimed } from './support.mjs';
+
+const text = (page, id) => page.textContent(`#${id}`);
+const waitDone = (page, timeout = 60000) => page.waitForSelector('body[data-state="done"]', { timeout });
+async function setLongSettings(page) {
+  await page.fill('[data-param="hs"] input[type=number]', '96');
+  await page.dispatchEvent('[data-param="hs"] input[type=number]', 'change');
+  await page.selectOption('[data-param="ms-speedup"] select', 'none');
+}
+const shownValue = (page, name) =>
+  page.$eval(`[data-param="${name}"] input, [data-param="${name}"] select`, (e) => e.value);
+
+test('long settings: asked for first, asked again after a reload, progress, Cancel, a new photo replaces the run', async (t) => {
+  const { page, problems } = await openApp(t);
+  await waitDone(page);
+  const openAdvanced = () => page.$eval('#advanced', (d) => (d.open = true)); // the segmentation controls
+  await openAdvanced();
+  const segs = Number(await page.getAttribute('body', 'data-segmentations'));
+
+  // 1. The question, with the estimate and the cause in the registry's words;
+  // nothing runs meanwhile and the picture stays.
+  await setLongSettings(page);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  assert.match(
+    await text(page, 'long-text'),
+    /about \d+ (minutes|seconds|hours) \(Spatial bandwidth 96 with Mean shift speed-up none at 451x300 pixels\)/,
+  );
+  assert.equal(await page.getAttribute('body', 'data-state'), 'asking');
+  assert.match(await text(page, 'status'), /Waiting for your answer/);
+  assert.equal(Number(await page.getAttribute('body', 'data-segmentations')), segs);
+
+  // 2. A reload asks again (the settings were saved as shown), it does not run.
+  await page.reload();
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await openAdvanced();
+  assert.equal(await shownValue(page, 'hs'), '96');
+  assert.equal(await shownValue(page, 'ms-speedup'), 'none');
+  assert.match(await text(page, 'long-keep'), /Use the default settings/); // nothing segmented yet
+  await page.click('#long-keep');
+  await waitDone(page);
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.equal(await shownValue(page, 'ms-speedup'), 'high');
+  assert.ok(await page.isHidden('#error'), await text(page, 'error'));
+
+  // 3. Run it: progress in the status, an export asked for meanwhile says it
+  // waits, Cancel within a second goes back to the settings that finished.
+  await setLongSettings(page);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  assert.match(await text(page, 'long-keep'), /Keep the last settings/);
+  await page.click('#long-run');
+  await page.waitForFunction(
+    () => /Segmenting 451 × 300 … \d+ %/.test(document.getElementById('status').textContent),
+    null,
+    { timeout: 30000 },
+  );
+  await page.click('#export-png');
+  await page.waitForFunction(() =>
+    /The PNG export will run when the segmentation is finished/.test(
+      document.getElementById('status').textContent,
+    ),
+  );
+  await page.waitForFunction(() => !document.getElementById('cancel').hidden);
+  const ms = await clickCancelTimed(page);
+  assert.ok(ms < 1000, `cancel took ${ms} ms`);
+  await page.waitForFunction(() =>
+    /The PNG export was cancelled/.test(document.getElementById('notice').textContent),
+  );
+  await waitDone(page);
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.equal(await shownValue(page, 'ms-speedup'), 'high');
+
+  // 4. Run it again, then open the other sample: the long run is replaced at
+  // once (not waited for), and the new photo asks for itself.
+  await setLongSettings(page);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.click('#long-run');
+  await page.waitForFunction(() =>
+    /Segmenting 451 × 300 … \d+ %/.test(document.getElementById('status').textContent),
+  );
+  await page.waitForTimeout(1200); // long enough to be replaced rather than waited for
+  const t0 = Date.now();
+  await page.selectOption('#sample', 'samples/coffee.png');
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+
+  t.diagnostic(`new photo asked for its segmentation after ${Date.now() - t0} ms`);
+  assert.ok(Date.now() - t0 < 15000);
+  assert.equal(await page.getAttribute('body', 'data-supersedes'), '1');
+  await page.click('#long-keep');
+  await waitDone(page);
+  assert.equal(await page.$eval('#view', (c) => c.width), 600); // coffee, segmented
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.ok(await page.isHidden('#error'), await text(page, 'error'));
+  assert.deepEqual(problems, []);
+});
