@@ -26,6 +26,7 @@ add_library(wt_engine STATIC
   src/core/color.cpp
   src/core/detmath.cpp
   src/core/exif.cpp
+  src/core/hugepages.cpp
   src/core/image_io.cpp
   src/core/json.cpp
   src/core/params.cpp
@@ -127,7 +128,13 @@ if(EMSCRIPTEN)
     -sEXIT_RUNTIME=1 ${WT_WASM_MEMORY} --pre-js ${PROJECT_SOURCE_DIR}/wasm/cli-pre.js)
   set_property(TARGET wholetone_cli_wasm APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/wasm/cli-pre.js)
 else()
-  add_executable(wholetone ${WT_CLI_SOURCES})
+  # cli/alloc.cpp: operator new with huge pages for big buffers (native only;
+  # not under the sanitizers, which bring their own operator new).
+  if(WT_SANITIZE)
+    add_executable(wholetone ${WT_CLI_SOURCES})
+  else()
+    add_executable(wholetone ${WT_CLI_SOURCES} cli/alloc.cpp)
+  endif()
   target_link_libraries(wholetone PRIVATE wt_engine)
   set_target_properties(wholetone PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   # A static CLI starts ~0.7 ms faster (no libstdc++ relocation), which

@@ -20,6 +20,7 @@ add_executable(wt_tests
   unit/core/test_color.cpp
   unit/core/test_detmath.cpp
   unit/core/test_exif.cpp
+  unit/core/test_hugepages.cpp
   unit/core/test_image_io.cpp
   unit/core/test_json.cpp
   unit/core/test_params.cpp

@@ -7,11 +7,19 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "wholetone/core/exif.h"
+#include "wholetone/core/hugepages.h"
 
 #define STB_IMAGE_IMPLEMENTATION
+// stb's buffers of a big photo (the decoded pixels, a JPEG's component
+// planes) in huge pages where available (hugepages.h): the same bytes, a
+// bit over half the CPU to decode a 12 MP JPEG natively.
+#define STBI_MALLOC(sz) wt::mallocHuge(sz)
+#define STBI_REALLOC(p, newsz) wt::reallocHuge(p, newsz)
+#define STBI_FREE(p) std::free(p)
 #define STBI_NO_STDIO
 #define STBI_NO_HDR  // no float images: photos only
 #define STBI_NO_LINEAR
