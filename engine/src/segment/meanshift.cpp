@@ -386,48 +386,71 @@ struct Regions {
 };
 
 // Stage 3: 4-connected components of equal filtered colour; the region's mode
-// is its first pixel's (EDISON's Connect/Fill, with 4-neighbours).
+// is its first pixel's (EDISON's Connect/Fill, with 4-neighbours). Two scans
+// instead of a flood fill (a grainy 12 MP photo has ~2 M components, and the
+// fill's stack wandered over the 144 MB of modes): the first links each
+// pixel to its left and upper neighbour when their colours are the same,
+// with union-find on pixel indices in which a root is always the smallest
+// pixel of its tree; the second gives ids in pixel order. A component's
+// root is then its first pixel (no earlier pixel of it can be its left or
+// upper neighbour, and a union keeps the smaller root), so ids, modes and
+// areas are the flood fill's: ids in order of the first pixels, each mode
+// its first pixel's.
 void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regions& R) {
   const size_t n = size_t(w) * size_t(h);
-  R.labels.assign(n, -1);
+  std::vector<int32_t>& link = R.labels;  // pass 1: parent pixel (<= itself)
+  link.resize(n);
   R.mode.clear();
   R.area.clear();
-  std::vector<int32_t> stack;
-  stack.reserve(1024);
   const float t = float(tol);
+  // Branch-free (& rather than &&: the same value; in a grainy photo the
+  // outcome is a coin toss, so branches were mispredicted).
   auto same = [&](size_t a, size_t b) {
-    return std::fabs(mode[3 * a] - mode[3 * b]) < t &&
-           std::fabs(mode[3 * a + 1] - mode[3 * b + 1]) < t &&
-           std::fabs(mode[3 * a + 2] - mode[3 * b + 2]) < t;
+    return bool(int(std::fabs(mode[3 * a] - mode[3 * b]) < t) &
+                int(std::fabs(mode[3 * a + 1] - mode[3 * b + 1]) < t) &
+                int(std::fabs(mode[3 * a + 2] - mode[3 * b + 2]) < t));
   };
-  int32_t next = 0;
-  for (size_t s = 0; s < n; ++s) {
-    if (R.labels[s] >= 0) continue;
-    const int32_t id = next++;
-    R.labels[s] = id;
-    R.mode.push_back(mode[3 * s]);
-    R.mode.push_back(mode[3 * s + 1]);
-    R.mode.push_back(mode[3 * s + 2]);
-    int64_t area = 1;
-    stack.clear();
-    stack.push_back(int32_t(s));
-    while (!stack.empty()) {
-      const size_t p = size_t(stack.back());
-      stack.pop_back();
-      const int x = int(p % size_t(w)), y = int(p / size_t(w));
-      auto visit = [&](size_t q) {
-        if (R.labels[q] < 0 && same(p, q)) {
-          R.labels[q] = id;
-          ++area;
-          stack.push_back(int32_t(q));
-        }
-      };
-      if (x + 1 < w) visit(p + 1);
-      if (x > 0) visit(p - 1);
-      if (y + 1 < h) visit(p + size_t(w));
-      if (y > 0) visit(p - size_t(w));
+  auto find = [&](int32_t a) {
+    while (link[size_t(a)] != a) {
+      link[size_t(a)] = link[size_t(link[size_t(a)])];  // path halving keeps parents <= children
+      a = link[size_t(a)];
     }
-    R.area.push_back(area);
+    return a;
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t p = size_t(y) * size_t(w) + size_t(x);
+      const bool left = x > 0 && same(p, p - 1);
+      const bool up = y > 0 && same(p, p - size_t(w));
+      if (left && up) {
+        const int32_t a = find(link[p - 1]), b = find(link[p - size_t(w)]);
+        if (a < b)
+          link[size_t(b)] = a;
+        else if (b < a)
+          link[size_t(a)] = b;
+        link[p] = std::min(a, b);
+      } else if (left) {
+        link[p] = link[p - 1];
+      } else if (up) {
+        link[p] = link[p - size_t(w)];
+      } else {
+        link[p] = int32_t(p);
+      }
+    }
+  // Pass 2, in pixel order: a root starts a region; any other pixel's parent
+  // is an earlier pixel of its component, whose entry already holds the id.
+  int32_t next = 0;
+  for (size_t p = 0; p < n; ++p) {
+    if (link[p] == int32_t(p)) {
+      link[p] = next++;
+      R.mode.push_back(mode[3 * p]);
+      R.mode.push_back(mode[3 * p + 1]);
+      R.mode.push_back(mode[3 * p + 2]);
+      R.area.push_back(1);
+    } else {
+      link[p] = link[size_t(link[p])];
+      ++R.area[size_t(link[p])];
+    }
   }
   R.count = next;
 }
