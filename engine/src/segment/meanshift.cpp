@@ -417,6 +417,7 @@ void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regi
     }
     return a;
   };
+  size_t roots = 0;  // trees left after pass 1: the number of components
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * size_t(w) + size_t(x);
@@ -428,6 +429,7 @@ void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regi
           link[size_t(b)] = a;
         else if (b < a)
           link[size_t(a)] = b;
+        roots -= a != b;
         link[p] = std::min(a, b);
       } else if (left) {
         link[p] = link[p - 1];
@@ -435,8 +437,12 @@ void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regi
         link[p] = link[p - size_t(w)];
       } else {
         link[p] = int32_t(p);
+        ++roots;
       }
     }
+  // Exact sizes: no regrowth copies (2 M components: 63 MB of modes and areas).
+  R.mode.reserve(3 * roots);
+  R.area.reserve(roots);
   // Pass 2, in pixel order: a root starts a region; any other pixel's parent
   // is an earlier pixel of its component, whose entry already holds the id.
   int32_t next = 0;
