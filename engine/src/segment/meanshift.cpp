@@ -172,17 +172,20 @@ class Window {
         }
         if (kMark) {
           const V4i close = d < vmark;
-          if (bitmask4(in & close)) {
-            // Only the close lanes whose pixel has no mode yet can join the
-            // path; in a busy photo most close pixels already have one (of
-            // the 99 M close lanes of such blocks in a grainy 12 MP photo,
-            // 14 M had none), so the four mark bytes are tested at once
-            // before any scalar work. Lanes past x1 are not the window's.
-            const size_t rowBase = size_t(r) * size_t(w);
-            const unsigned lanes = x1 - x >= 3 ? 0xfu : (1u << (x1 - x + 1)) - 1u;
-            const unsigned todo = bitmask4(close) & unmarked4(mark + rowBase + size_t(x)) & lanes;
-            if (todo) markLanes(todo, rowBase, x, fcx, dy2, hs2f, mark, list);
-          }
+          // Only the close lanes whose pixel has no mode yet can join the
+          // path, and only in a block with a close lane inside the window;
+          // in a busy photo most close pixels already have a mode (of the
+          // 99 M close lanes of such blocks in a grainy 12 MP photo, 14 M
+          // had none). So the four mark bytes are tested at once and the
+          // block's tests combined without a branch (the one on "a close
+          // lane inside" was a coin toss in a grainy photo); only what is
+          // left gets the scalar work. Lanes past x1 are not the window's.
+          const size_t rowBase = size_t(r) * size_t(w);
+          const unsigned lanes = x1 - x >= 3 ? 0xfu : (1u << (x1 - x + 1)) - 1u;
+          const unsigned gate = 0u - unsigned(bitmask4(in & close) != 0);
+          const unsigned todo =
+              bitmask4(close) & unmarked4(mark + rowBase + size_t(x)) & lanes & gate;
+          if (todo) markLanes(todo, rowBase, x, fcx, dy2, hs2f, mark, list);
         }
         dx += four;
       }
