@@ -3,10 +3,10 @@
 // plain malloc). A 12 MP photo's pipeline touches about 700 MB of fresh
 // buffers (decoded pixels, mean shift's range planes and modes, labels,
 // graph scratch); with 4 KB pages that is ~195,000 page faults and as many
-// TLB misses in the random-access stages, which cost about 0.6 s of CPU of
-// a 6.4 s `wholetone threshold` run on a grainy 4000x3000 JPEG (measured on
-// a 2-core VM, issue 15). Results never depend on it: only where the bytes
-// live.
+// TLB misses in the random-access stages, which cost about 0.9 s of CPU of
+// a 6.6 s `wholetone threshold` run on a grainy 4000x3000 JPEG (~9,500
+// faults with huge pages; measured on a 2-core VM, issue 15). Results never
+// depend on it: only where the bytes live.
 #pragma once
 
 #include <cstddef>
