@@ -850,10 +850,15 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
   // Stage 2: filtering.
   std::vector<float> mode;
   meanShiftFilter(planes, hs, hr, speed, mode);
+  // The planes (144 MB at 12 MP) and, after stage 3, the modes are not used
+  // again: freed now, the later stages' buffers can take their place, and
+  // the peak is lower.
+  planes = RangePlanes();
 
   // Stages 3-5: components, then fusion and pruning on their adjacency.
   Regions R;
   connectModes(w, h, mode, kConnectLuv / hr, R);
+  mode = std::vector<float>();
   Adjacency A;
   buildAdjacency(w, h, R.labels, R.count, A);
   std::vector<int32_t> toRegion(size_t(R.count));
