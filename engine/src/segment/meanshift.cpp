@@ -75,7 +75,7 @@ constexpr int kMaxFusePasses = 100;
 
 enum class Speedup { None = 0, Medium = 1, High = 2 };
 
-using detail::anyTrue;
+using detail::bitmask4;
 using detail::load4;
 using detail::mask;
 using detail::splat;
@@ -173,9 +173,20 @@ class Window {
         }
         if (kMark) {
           const V4i close = d < vmark;
-          if (anyTrue(in & close))
-            markSpan(close, size_t(r) * size_t(w), x, std::min(x + 3, x1), fcx, dy2, hs2f, mark,
-                     list);
+          // Only the close lanes whose pixel has no mode yet can join the
+          // path, and only in a block with a close lane inside the window;
+          // in a busy photo most close pixels already have a mode (of the
+          // 99 M close lanes of such blocks in a grainy 12 MP photo, 14 M
+          // had none). So the four mark bytes are tested at once and the
+          // block's tests combined without a branch (the one on "a close
+          // lane inside" was a coin toss in a grainy photo); only what is
+          // left gets the scalar work. Lanes past x1 are not the window's.
+          const size_t rowBase = size_t(r) * size_t(w);
+          const unsigned lanes = x1 - x >= 3 ? 0xfu : (1u << (x1 - x + 1)) - 1u;
+          const unsigned gate = 0u - unsigned(bitmask4(in & close) != 0);
+          const unsigned todo =
+              bitmask4(close) & unmarked4(mark + rowBase + size_t(x)) & lanes & gate;
+          if (todo) markLanes(todo, rowBase, x, fcx, dy2, hs2f, mark, list);
         }
         dx += four;
       }
@@ -208,17 +219,29 @@ class Window {
   }
 
  private:
+  // The lanes of a block (bit k: pixel x + k) whose mark byte is 0, from the
+  // four bytes at m (marks are 0, 1 or 2: a byte's bit 7 is set after
+  // adding 0x7f to its low 7 bits exactly when it is not 0, with no carry
+  // into the next byte). The table has 3 bytes of padding after the last
+  // pixel, so the last row can be read four at a time.
+  static unsigned unmarked4(const uint8_t* m) {
+    uint32_t word;
+    std::memcpy(&word, m, sizeof word);
+    const uint32_t nonzero = (((word & 0x7f7f7f7fu) + 0x7f7f7f7fu) | word) & 0x80808080u;
+    const uint32_t zero = ~nonzero & 0x80808080u;  // little-endian: byte k is lane k
+    return ((zero >> 7) & 1u) | ((zero >> 14) & 2u) | ((zero >> 21) & 4u) | ((zero >> 28) & 8u);
+  }
+
   // EDISON's high speed-up: in-window pixels closer than markD2 in colour
-  // that have no mode yet join the current path. close holds the block's
+  // that have no mode yet join the current path. todo holds the block's
   // lanes with d < markD2 (the same d as the scalar formula, computed in
-  // the vector); only those are looked at, pixels with a mode first, then
-  // the disc test in its scalar form.
-  static void markSpan(V4i close, size_t imageBase, int xa, int xb, float cx, float dy2, float hs2,
-                       uint8_t* mark, std::vector<int32_t>* list) {
-    for (int x = xa; x <= xb; ++x) {
-      if (!close[x - xa]) continue;
+  // the vector) and no mode yet; each gets the disc test in its scalar form
+  // and, inside, is marked and appended in order of x.
+  static void markLanes(unsigned todo, size_t imageBase, int xa, float cx, float dy2, float hs2,
+                        uint8_t* mark, std::vector<int32_t>* list) {
+    for (; todo; todo &= todo - 1) {
+      const int x = xa + __builtin_ctz(todo);
       uint8_t& m = mark[imageBase + size_t(x)];
-      if (m != 0) continue;
       const float dx = float(x) - cx;
       if (!(dx * dx + dy2 < hs2)) continue;
       m = 2;
@@ -242,7 +265,7 @@ void meanShiftFilter(const RangePlanes& p, double hs, double hr, Speedup speed,
   std::vector<uint8_t> table;  // 0 = no mode yet, 1 = mode known, 2 = on the current path
   std::vector<int32_t> list;
   if (speed != Speedup::None) {
-    table.assign(n, 0);
+    table.assign(n + 3, 0);  // 3 bytes of padding for Window::unmarked4
     list.reserve(4096);
   }
   const float highD2 = float(kHighDistance2);
@@ -369,48 +392,77 @@ struct Regions {
 };
 
 // Stage 3: 4-connected components of equal filtered colour; the region's mode
-// is its first pixel's (EDISON's Connect/Fill, with 4-neighbours).
+// is its first pixel's (EDISON's Connect/Fill, with 4-neighbours). Two scans
+// instead of a flood fill (a grainy 12 MP photo has ~2 M components, and the
+// fill's stack wandered over the 144 MB of modes): the first links each
+// pixel to its left and upper neighbour when their colours are the same,
+// with union-find on pixel indices in which a root is always the smallest
+// pixel of its tree; the second gives ids in pixel order. A component's
+// root is then its first pixel (no earlier pixel of it can be its left or
+// upper neighbour, and a union keeps the smaller root), so ids, modes and
+// areas are the flood fill's: ids in order of the first pixels, each mode
+// its first pixel's.
 void connectModes(int w, int h, const std::vector<float>& mode, double tol, Regions& R) {
   const size_t n = size_t(w) * size_t(h);
-  R.labels.assign(n, -1);
+  std::vector<int32_t>& link = R.labels;  // pass 1: parent pixel (<= itself)
+  link.resize(n);
   R.mode.clear();
   R.area.clear();
-  std::vector<int32_t> stack;
-  stack.reserve(1024);
   const float t = float(tol);
+  // Branch-free (& rather than &&: the same value; in a grainy photo the
+  // outcome is a coin toss, so branches were mispredicted).
   auto same = [&](size_t a, size_t b) {
-    return std::fabs(mode[3 * a] - mode[3 * b]) < t &&
-           std::fabs(mode[3 * a + 1] - mode[3 * b + 1]) < t &&
-           std::fabs(mode[3 * a + 2] - mode[3 * b + 2]) < t;
+    return bool(int(std::fabs(mode[3 * a] - mode[3 * b]) < t) &
+                int(std::fabs(mode[3 * a + 1] - mode[3 * b + 1]) < t) &
+                int(std::fabs(mode[3 * a + 2] - mode[3 * b + 2]) < t));
   };
-  int32_t next = 0;
-  for (size_t s = 0; s < n; ++s) {
-    if (R.labels[s] >= 0) continue;
-    const int32_t id = next++;
-    R.labels[s] = id;
-    R.mode.push_back(mode[3 * s]);
-    R.mode.push_back(mode[3 * s + 1]);
-    R.mode.push_back(mode[3 * s + 2]);
-    int64_t area = 1;
-    stack.clear();
-    stack.push_back(int32_t(s));
-    while (!stack.empty()) {
-      const size_t p = size_t(stack.back());
-      stack.pop_back();
-      const int x = int(p % size_t(w)), y = int(p / size_t(w));
-      auto visit = [&](size_t q) {
-        if (R.labels[q] < 0 && same(p, q)) {
-          R.labels[q] = id;
-          ++area;
-          stack.push_back(int32_t(q));
-        }
-      };
-      if (x + 1 < w) visit(p + 1);
-      if (x > 0) visit(p - 1);
-      if (y + 1 < h) visit(p + size_t(w));
-      if (y > 0) visit(p - size_t(w));
+  auto find = [&](int32_t a) {
+    while (link[size_t(a)] != a) {
+      link[size_t(a)] = link[size_t(link[size_t(a)])];  // path halving keeps parents <= children
+      a = link[size_t(a)];
     }
-    R.area.push_back(area);
+    return a;
+  };
+  size_t roots = 0;  // trees left after pass 1: the number of components
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t p = size_t(y) * size_t(w) + size_t(x);
+      const bool left = x > 0 && same(p, p - 1);
+      const bool up = y > 0 && same(p, p - size_t(w));
+      if (left && up) {
+        const int32_t a = find(link[p - 1]), b = find(link[p - size_t(w)]);
+        if (a < b)
+          link[size_t(b)] = a;
+        else if (b < a)
+          link[size_t(a)] = b;
+        roots -= a != b;
+        link[p] = std::min(a, b);
+      } else if (left) {
+        link[p] = link[p - 1];
+      } else if (up) {
+        link[p] = link[p - size_t(w)];
+      } else {
+        link[p] = int32_t(p);
+        ++roots;
+      }
+    }
+  // Exact sizes: no regrowth copies (2 M components: 63 MB of modes and areas).
+  R.mode.reserve(3 * roots);
+  R.area.reserve(roots);
+  // Pass 2, in pixel order: a root starts a region; any other pixel's parent
+  // is an earlier pixel of its component, whose entry already holds the id.
+  int32_t next = 0;
+  for (size_t p = 0; p < n; ++p) {
+    if (link[p] == int32_t(p)) {
+      link[p] = next++;
+      R.mode.push_back(mode[3 * p]);
+      R.mode.push_back(mode[3 * p + 1]);
+      R.mode.push_back(mode[3 * p + 2]);
+      R.area.push_back(1);
+    } else {
+      link[p] = link[size_t(link[p])];
+      ++R.area[size_t(link[p])];
+    }
   }
   R.count = next;
 }
@@ -801,10 +853,15 @@ Result<LabelImage> segmentMeanShift(const ImageRGBA8& photo, const ParamSet& par
   // Stage 2: filtering.
   std::vector<float> mode;
   meanShiftFilter(planes, hs, hr, speed, mode);
+  // The planes (144 MB at 12 MP) and, after stage 3, the modes are not used
+  // again: freed now, the later stages' buffers can take their place, and
+  // the peak is lower.
+  planes = RangePlanes();
 
   // Stages 3-5: components, then fusion and pruning on their adjacency.
   Regions R;
   connectModes(w, h, mode, kConnectLuv / hr, R);
+  mode = std::vector<float>();
   Adjacency A;
   buildAdjacency(w, h, R.labels, R.count, A);
   std::vector<int32_t> toRegion(size_t(R.count));
