@@ -14,6 +14,7 @@
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_NO_STDIO
 #define STBI_NO_HDR  // no float images: photos only
+#define STBI_NO_PIC  // not in the README's formats (Softimage PIC): refused like any other
 #define STBI_NO_LINEAR
 #define STBI_FAILURE_USERMSG
 #include <stb_image.h>

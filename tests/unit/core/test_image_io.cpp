@@ -1,5 +1,6 @@
 // core/image_io.h: PNG round trips, bad bytes refused with clear messages
 // and no large allocation, and every photo of ../shared/data decodes.
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -102,6 +103,23 @@ TEST_CASE("bad image bytes give clear errors and no large allocation", "[image][
 
   CHECK(loadImageFile("/no/such/file.png").status().code() == StatusCode::NotFound);
   CHECK(loadImageFile(test::sourceDir() + "/tests").status().code() == StatusCode::IoError);
+}
+
+TEST_CASE("formats outside the README's list are refused: Softimage PIC", "[image][bad]") {
+  // A PIC header stb_image would size (magic, "PICT", 4x4, one 8-bit RGB
+  // packet); the decoder is compiled without PIC (STBI_NO_PIC, image_io.cpp).
+  std::vector<uint8_t> pic(128, 0);
+  const uint8_t magic[] = {0x53, 0x80, 0xF6, 0x34};
+  std::copy(magic, magic + 4, pic.begin());
+  std::copy_n("PICT", 4, pic.begin() + 88);
+  pic[93] = 4;   // width
+  pic[95] = 4;   // height
+  pic[105] = 8;  // packet: not chained, 8 bits, uncompressed, R|G|B
+  pic[107] = 0xE0;
+  auto r = probeImage(pic.data(), pic.size());
+  CHECK(r.status().code() == StatusCode::BadData);
+  CHECK(r.status().message().find("not a recognised image") != std::string::npos);
+  CHECK_FALSE(decodeImage(pic.data(), pic.size()).isOk());
 }
 
 TEST_CASE("every photo in ../shared/data decodes with the size it claims", "[image][data]") {
