@@ -13,6 +13,9 @@ set(WT_EMBIND_OPTIONS --bind -sMODULARIZE=1 -sEXPORT_NAME=createWholetone
 # test-only small-memory module.
 add_library(wt_bindings OBJECT bindings.cpp)
 target_link_libraries(wt_bindings PRIVATE wt_engine)
+# Glue code only: compiled for size, as the engine's cold files
+# (engine/CMakeLists.txt, WT_WASM_SIZE_FILES, has the measurements).
+target_compile_options(wt_bindings PRIVATE -Os)
 
 add_executable(wholetone_wasm $<TARGET_OBJECTS:wt_bindings>)
 target_link_libraries(wholetone_wasm PRIVATE wt_engine)
