@@ -103,21 +103,23 @@ if(EMSCRIPTEN)
   set(WT_WASM_MEMORY -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=33554432 -sMAXIMUM_MEMORY=2147483648)
   # Download size (issue 18: the npm package under 300 KB gzipped; the .wasm
   # is most of it): the files that do no per-pixel or per-sweep work are
-  # compiled for size (-Os), the kernels stay at -O3. Cold: decoding (stb_image,
-  # EXIF), parameters, JSON, reports, the sessions (orchestration), SVG and PBM
-  # text, metrics; the binding (wasm/CMakeLists.txt) likewise. Warm: the
-  # abstraction's styles, lane merging and assembly, which run once per picture
-  # after the growth. Measured from 5dcef03 (`npm run bench -- pack`, gzipped):
-  # wholetone.wasm 315.9 KB -> 267.7 KB (the cold files ~37 KB of it, the warm
-  # ~12 KB), the tarball 388.6 -> 340.1 KB; the benchmark stages' wasm times
-  # showed no systematic change (medians within the machine's noise, +-15% on
-  # a loaded 2-core machine; the commit message has the table).
-  # -Os on the kernels too (segment/, the annealer, the growth, vector/
-  # tracing and raster, imgproc/) would save ~45 KB more but makes the engine
-  # 2.5-3x slower. Outputs are the same bits (-ffp-contract=off everywhere;
-  # tests/node check native == wasm).
+  # compiled for size (-Os), the kernels stay at -O3. Cold: EXIF, parameters,
+  # JSON, reports, the sessions (orchestration), SVG and PBM text, metrics; the
+  # binding (wasm/CMakeLists.txt) likewise. Warm: the abstraction's styles,
+  # lane merging and assembly, which run once per picture after the growth.
+  # Measured from 5dcef03 (`npm run bench -- pack`, gzipped): wholetone.wasm
+  # 315.9 KB -> 286.7 KB, the tarball 388.6 -> 359.7 KB; the benchmark stages'
+  # wasm times showed no systematic change (medians within the machine's
+  # noise, +-15% on a loaded 2-core machine; the commit messages have the
+  # tables). image_io.cpp (stb_image) stays at -O3: at -Os the .wasm is 19 KB
+  # smaller but decoding a photo took 15-40% longer (fastest of 25 in-process
+  # decodes: RainDrops.jpg 61 -> 71 ms, progressive FreshFlower.jpg 28 -> 41 ms,
+  # coffee.png 7.0 -> 9.0 ms). -Os on the kernels too (segment/, the annealer,
+  # the growth, vector/ tracing and raster, imgproc/) would save ~45 KB more
+  # but makes the engine 2.5-3x slower. Outputs are the same bits
+  # (-ffp-contract=off everywhere; tests/node check native == wasm).
   set(WT_WASM_SIZE_FILES
-    src/core/image_io.cpp src/core/exif.cpp src/core/json.cpp src/core/params.cpp
+    src/core/exif.cpp src/core/json.cpp src/core/params.cpp
     src/threshold/anneal_options.cpp src/threshold/fixes.cpp src/threshold/report.cpp
     src/threshold/session.cpp src/abstract/report.cpp src/abstract/session.cpp
     src/vector/svg.cpp src/vector/pbm.cpp src/imgproc/overlay.cpp src/segment/metrics.cpp
