@@ -22,6 +22,7 @@
 #define STBI_FREE(p) std::free(p)
 #define STBI_NO_STDIO
 #define STBI_NO_HDR  // no float images: photos only
+#define STBI_NO_PIC  // not in the README's formats (Softimage PIC): refused like any other
 #define STBI_NO_LINEAR
 #define STBI_FAILURE_USERMSG
 #include <stb_image.h>
