@@ -52,7 +52,27 @@ function settledState() {
   if (!view.width) return false;
   if (document.querySelector('input[name=mode][value=abstract]').checked)
     return ['done', 'cancelled', 'error', 'needs-reference'].includes(b.abstractState) ? 'abstract' : false;
-  return ['done', 'paused', 'error'].includes(b.state) ? 'threshold' : false;
+  // Optimising counts: the picture is on screen and improves while it runs.
+  return ['done', 'paused', 'running', 'error'].includes(b.state) ? 'threshold' : false;
+}
+// The thresholding controls whose shown value is not the saved one
+// (localStorage), given the values a fresh page showed (the defaults).
+function unsaved(defaults) {
+  const saved = JSON.parse(localStorage.getItem('wholetone-settings') || '{}').values || {};
+  const out = [];
+  for (const wrap of document.querySelectorAll('.controls [data-param]')) {
+    const el = wrap.querySelector('input[type=number], select, input[type=checkbox]');
+    if (!el || el.id.startsWith('abs-')) continue;
+    const name = wrap.dataset.param;
+    const shown = el.type === 'checkbox' ? el.checked : el.value;
+    const want = name in saved ? saved[name] : defaults[el.id];
+    const same =
+      el.type === 'number'
+        ? Math.abs(Number(shown) - Number(want)) <= 1e-9 * Math.max(1, Math.abs(Number(want)))
+        : String(shown) === String(want) || (el.type === 'checkbox' && Boolean(shown) === Boolean(want));
+    if (!same) out.push(`${name}: shown ${shown}, saved ${want}`);
+  }
+  return out;
 }
 // The state a reload must bring back.
 function shownState() {
@@ -158,12 +178,23 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     await page.setInputFiles('#file', { name, mimeType: good ? 'image/png' : 'image/jpeg', buffer: bytes });
     return `upload ${name}`;
   };
+  // One of the enabled choices of a radio group (the views are disabled in
+  // the abstraction mode).
+  const clickRadio = async (name) => {
+    const values = await page.$$eval(`input[name=${name}]:not(:disabled)`, (els) => els.map((e) => e.value));
+    if (!values.length) return `no ${name} enabled`;
+    const v = r.pick(values);
+    await page.click(`input[name=${name}][value=${v}]`);
+    return `${name} ${v}`;
+  };
   const clickIfShown = async (id) => {
-    if (await page.isVisible(`#${id}`)) {
-      await page.click(`#${id}`);
-      return `clicked ${id}`;
-    }
-    return `${id} not shown`;
+    if (!(await page.isVisible(`#${id}`))) return `${id} not shown`;
+    // It may go between the look and the click (a Cancel whose call ended).
+    const done = await page.click(`#${id}`, { timeout: 2000 }).then(
+      () => true,
+      () => false,
+    );
+    return done ? `clicked ${id}` : `${id} went before the click`;
   };
   // The long-segmentation question: mostly "keep"; else "run", then Cancel
   // after a moment (a run of minutes is not waited for).
@@ -184,11 +215,21 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     if (s === 'ask') await page.click('#long-keep'); // the question itself is not saved
     if (s === 'ask') await settle();
     const before = await page.evaluate(shownState);
+    assert.deepEqual(
+      await page.evaluate(unsaved, defaults),
+      [],
+      'before the reload: a value shown is not saved',
+    );
     await page.reload();
     const after = await settle();
     if (after !== 'ask') {
       const shown = await page.evaluate(shownState);
-      assert.deepEqual(shown, before, 'the reload did not bring back what was shown');
+      const said = `${await page.textContent('#error')} ${await page.textContent('#notice')}`;
+      assert.deepEqual(
+        shown,
+        before,
+        `the reload did not bring back what was shown (the page said: ${said})`,
+      );
     }
     heapStart = await heap();
     return 'reload';
@@ -196,14 +237,8 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
   const actions = [
     [30, moveControl],
     [10, clickPicture],
-    [4, () => page.click(`input[name=mode][value=${r.pick(['threshold', 'abstract'])}]`).then(() => 'mode')],
-    [
-      4,
-      () =>
-        page
-          .click(`input[name=view][value=${r.pick(['result', 'segments', 'mean', 'original'])}]`)
-          .then(() => 'view'),
-    ],
+    [4, () => clickRadio('mode')],
+    [4, () => clickRadio('view')],
     [6, () => page.keyboard.press('Control+z').then(() => 'undo')],
     [3, () => page.keyboard.press('Control+y').then(() => 'redo')],
     [3, () => upload(true)],
@@ -211,7 +246,7 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     [3, () => clickIfShown('export-png')],
     [6, () => page.waitForTimeout(r.int(400)).then(() => clickIfShown('cancel'))],
     [4, answerQuestion],
-    [2, () => page.click('#advanced > summary').then(() => 'Advanced opened or shut')],
+    [2, () => clickIfShown('advanced > summary')], // the segmentation controls (black and white only)
     [2, () => clickIfShown('reopen')],
     [4, reload],
   ];
@@ -226,9 +261,11 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
   };
 
   let heapStart = 0;
+  let defaults = {};
   try {
     await settle();
     heapStart = await heap();
+    defaults = (await page.evaluate(shownState)).values; // a fresh profile: the defaults
     for (let i = 0; i < ACTIONS; ++i) {
       const what = await choose()();
       log.push(`${i}: ${what}`);
@@ -237,6 +274,12 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
         const s = await settle();
         // Answer what the page asks, as a user would, before going on.
         if (s === 'ask') await page.click('#long-keep');
+        // Saved as shown, after every action that settled.
+        assert.deepEqual(
+          await page.evaluate(unsaved, defaults),
+          [],
+          'a control shows a value that is not saved',
+        );
         const used = await heap();
         assert.ok(
           used - heapStart < HEAP_GROWTH,
@@ -250,7 +293,7 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
   } catch (err) {
     err.message +=
       `\n  replay: WT_RANDOM_SEED=${SEED} WT_RANDOM_ACTIONS=${ACTIONS} node --test tests/e2e/random.test.mjs` +
-      `\n  last actions:\n    ${log.slice(-12).join('\n    ')}` +
+      `\n  last actions:\n    ${log.join('\n    ')}` +
       `\n  status: ${await page.textContent('#status').catch(() => '?')}`;
     throw err;
   }

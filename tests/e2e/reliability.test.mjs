@@ -134,6 +134,10 @@ test('studio: decoding and segmenting a 40 MP photo can be cancelled within 1 s;
     { timeout: 60000 },
   );
   await openHugePhoto(page, 7300, 5470);
+  // Every pixel of 40 MP is a long segmentation: the page asks first (issue 21).
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 120000 });
+  assert.match(await page.textContent('#long-text'), /at 7300x5470 pixels/);
+  await page.click('#long-run');
   await page.waitForSelector('body[data-state="segmenting"]', { timeout: 120000 });
   await page.waitForFunction(() =>
     /huge\.jpg: .*7300×5470/.test(document.getElementById('status').textContent),

@@ -104,11 +104,24 @@ function holdSavedPhoto(held) {
 }
 
 // shown: values on screen that the engine has not answered yet (issue 21:
-// saved as shown, not when a long call lets the engine answer).
+// saved as shown, not when a long call lets the engine answer); so are the
+// values sent and not yet answered (inFlight, applyValues) and those still
+// waiting to be sent (segBatch, sendBatch), which any other save meanwhile
+// must not drop (found by the random-interaction test).
+// Nothing is saved until the start-up has read what was saved before (the
+// abstraction mode restoring itself while the controls are built would
+// otherwise save the defaults over it: found by the random-interaction test).
+let persistReady = false;
+const inFlight = {}; // name -> value sent by applyValues, not answered yet
+let valuesEpoch = 0; // an undo/redo replaced the values: answers sent before it are stale
 function persist(shown = null) {
+  if (!persistReady) return;
   try {
     const abstractValues = abstractMode ? abstractMode.getValues() : null;
-    const saved = { ...boundPart(), values: shown ? { ...state.values, ...shown } : state.values };
+    // Everything shown: applied, sent, or waiting (a segmentation's debounce,
+    // the next animation frame's batch).
+    const values = { ...state.values, ...inFlight, ...segBatch, ...sendBatch, ...(shown || {}) };
+    const saved = { ...boundPart(), values };
     localStorage.setItem(STORAGE_KEY, serialiseSettings(saved, abstractValues));
     history.replaceState(null, '', hashFromValues(saved.values, abstractValues, saved.featureFixes));
   } catch {
@@ -339,9 +352,9 @@ function cancelWork() {
     // after a reload, or the very first) was being opened. No photo is
     // open now; what is stored (the photo, its fixes, features and fixes by
     // feature) stays as it was, and the photo is offered again.
+    const rec = cancelledOpen?.record || (state.photo && state.photo === storedPhoto ? storedPhoto : null);
     noPhoto();
-    const rec = cancelledOpen?.record || (state.photo === storedPhoto ? storedPhoto : null);
-    if (cancelledOpen?.saved || rec === storedPhoto) holdSavedPhoto(true);
+    if (rec && (cancelledOpen?.saved || rec === storedPhoto)) holdSavedPhoto(true);
     if (rec) offerReopen(rec, `Opening ${rec.name} was cancelled${keptText(rec)}.`);
     hideLoading();
     status('Cancelled: no photo is open.');
@@ -638,15 +651,24 @@ async function sendNow() {
 // setParams, all or nothing: on success the values become the state, on a
 // refusal the controls go back and the engine's message is shown.
 async function applyValues(batch) {
-  persist(batch); // as shown, before the engine (maybe busy) answers
+  const epoch = valuesEpoch;
+  Object.assign(inFlight, batch);
+  const answered = () => {
+    for (const [k, v] of Object.entries(batch)) if (inFlight[k] === v) delete inFlight[k];
+  };
+  persist(); // as shown, before the engine (maybe busy) answers
   try {
     await call('setParams', { values: batch });
   } catch (err) {
+    answered();
+    if (epoch !== valuesEpoch) return false; // an undo/redo has set the values since
     showError(err);
     revertControls(batch);
     persist(); // refused: what is shown again
     return false;
   }
+  answered();
+  if (epoch !== valuesEpoch) return false; // likewise: the step's values stand
   Object.assign(state.values, batch);
   clearError();
   persist();
@@ -892,8 +914,11 @@ function calibrate(ms) {
   const rate = ms / 1000 / est.seconds;
   segRate = Math.min(10, Math.max(0.3, 0.5 * segRate + 0.5 * rate));
 }
+let segmentGen = 0; // the newest segment() call; an older one's question is dropped
 async function segment(prefix = '') {
   const t0 = performance.now();
+  const gen = ++segmentGen;
+  if (asking) answerLong('superseded'); // its answer no longer applies: this one asks anew
   document.body.dataset.state = 'segmenting';
   const w = state.workingWidth || state.width,
     h = state.workingHeight || state.height;
@@ -903,6 +928,7 @@ async function segment(prefix = '') {
     const head = headStartSegment;
     headStartSegment = null;
     if (!head && !(await mayRunSegmentation())) return; // a newer photo or question took over
+    if (gen !== segmentGen) return; // a newer segmentation was asked for meanwhile
     document.body.dataset.state = 'segmenting';
     status(`${what} …`);
     chart.reset();
@@ -1222,6 +1248,7 @@ async function startStudio(info) {
     if (stored) pendingFixes = { fixes: stored.fixes, photo: stored.photo };
     if (chosen.featureFixes.length) pendingFeatureFixes = chosen.featureFixes;
   }
+  persistReady = true; // what was saved is applied (or refused, with a message): save from now on
   pendingFeatures = readStoredFeatures();
   const offered = offerUnfinishedOpening(); // shown while the saved photo opens
   if (!(await openStoredPhoto())) await openUrl($('sample').value);
@@ -1991,17 +2018,36 @@ function featureIdsOf(rle) {
   for (let k = 0; k < rle.runs.length; k += 2) if (rle.runs[k] >= 0) ids.add(rle.runs[k]);
   return [...ids].sort((a, b) => a - b);
 }
+// A control's shown value equals v (numbers, 0/1 or true/false, choice names).
+function sameValue(spec, shown, v) {
+  if (spec.type === 'enum') return String(enumText(spec, shown)) === String(enumText(spec, v));
+  if (spec.type === 'bool') return Boolean(Number(shown)) === (v === true || Number(v) === 1);
+  // Within what the number box can show (its step), so a rounding of the
+  // display never counts as a change.
+  return Math.abs(Number(shown) - Number(v)) <= (spec.step || 0) / 2 + 1e-9 * Math.abs(Number(v));
+}
 async function restoreState(s) {
   if (!s || s.photo !== state.photo) return;
   clearTimeout(featureTimer);
   featureTimer = null;
+  // Changes not applied yet (debounced, or sent and not answered) belong to
+  // the present this step leaves: dropped, and compared by what the controls
+  // show, so none of them comes back after the step (found by the random-
+  // interaction test: an undo within a segmentation's debounce).
+  const pending = [...Object.keys(segBatch), ...Object.keys(sendBatch), ...Object.keys(inFlight)];
+  clearTimeout(segTimer);
+  segBatch = {};
+  sendBatch = {};
+  ++valuesEpoch;
+  for (const k of Object.keys(inFlight)) delete inFlight[k];
   const diff = {};
   let resegment = false;
-  for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values)])) {
+  for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values), ...pending])) {
     const c = controls.get(name);
     if (!c) continue;
     const want = enumText(c.spec, name in s.values ? s.values[name] : c.spec.default);
     const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
+    if (want === have && sameValue(c.spec, c.get(), want)) continue;
     if (want === have) continue;
     diff[name] = want;
     if (resegments(c.spec)) resegment = true;

@@ -271,9 +271,15 @@ void meanShiftFilter(const RangePlanes& p, double hs, double hr, Speedup speed,
   const float highD2 = float(kHighDistance2);
   const bool weighted = !p.weight.empty();
 
-  const size_t every = std::max<size_t>(1, n / 256);  // progress steps (methods.h)
+  // Progress (methods.h) about every 1/256 of the pixels, by a countdown (no
+  // division per pixel).
+  const size_t every = std::max<size_t>(1, n / 256);
+  size_t untilReport = 1;
   for (size_t i = 0; i < n; ++i) {
-    if (i % every == 0) detail::reportSegmentProgress(0.95 * double(i) / double(n));
+    if (--untilReport == 0) {
+      untilReport = every;
+      detail::reportSegmentProgress(0.95 * double(i) / double(n));
+    }
     if (speed != Speedup::None && table[i] == 1) continue;
     list.clear();
     const size_t pi = p.at(i);
