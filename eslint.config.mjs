@@ -53,7 +53,7 @@ export default [
     },
   },
   {
-    files: ['tests/e2e/**/*.mjs', 'scripts/bench/web.mjs'],
+    files: ['tests/e2e/**/*.mjs', 'tests/random/**/*.mjs', 'scripts/bench/web.mjs'],
     languageOptions: { globals: { ...globals.node, ...globals.browser } },
   },
 ];

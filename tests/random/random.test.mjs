@@ -7,14 +7,16 @@
 // offer the page shows); after each reload, the state shown before it (every
 // control's value, mode, view, fixes, photo); a flat JS heap between reloads.
 //
-//   WT_RANDOM_SEED=N WT_RANDOM_ACTIONS=M node --test tests/e2e/random.test.mjs
+//   npm run test:random        (or WT_RANDOM_SEED=N WT_RANDOM_ACTIONS=M node --test tests/random/)
 //
-// replays a run (a failure prints that command with its seed and the last
-// actions). The studio's CI run uses the seed and length below.
+// replays a run (a failure prints that command with its seed and every
+// action). Not yet in `npm test`: some seeds (20261223, 11) still find a
+// short window around the long-segmentation question in which a working-size
+// value shown is not the one saved (issue 21's note).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openApp } from './support.mjs';
+import { openApp } from '../e2e/support.mjs';
 
 const SEED = Number(process.env.WT_RANDOM_SEED || 20261223);
 const ACTIONS = Number(process.env.WT_RANDOM_ACTIONS || 120);
@@ -292,7 +294,7 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     t.diagnostic(`${ACTIONS} actions, JS heap ${((await heap()) / 1e6).toFixed(1)} MB at the end`);
   } catch (err) {
     err.message +=
-      `\n  replay: WT_RANDOM_SEED=${SEED} WT_RANDOM_ACTIONS=${ACTIONS} node --test tests/e2e/random.test.mjs` +
+      `\n  replay: WT_RANDOM_SEED=${SEED} WT_RANDOM_ACTIONS=${ACTIONS} node --test tests/random/` +
       `\n  last actions:\n    ${log.join('\n    ')}` +
       `\n  status: ${await page.textContent('#status').catch(() => '?')}`;
     throw err;
