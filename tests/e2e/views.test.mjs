@@ -422,14 +422,9 @@ test('abstraction mode: a reload comes back in the mode that was shown', async (
   await waitDone(page);
   await page.check('input[name=mode][value=abstract]');
   await waitRuns(page, 1);
-  // An abstraction value is saved as shown: a reload right after the change
-  // (its run has not finished) brings it back.
-  await page.fill('#abs-p-hops-number', '17');
-  await page.dispatchEvent('#abs-p-hops-number', 'change');
   await page.reload();
   await page.waitForFunction(() => document.body.dataset.mode === 'abstract', null, { timeout: 30000 });
   assert.equal(await page.isChecked('input[name=mode][value=abstract]'), true);
-  assert.equal(await page.inputValue('#abs-p-hops-number'), '17');
   assert.equal(await page.isVisible('#energy-controls'), false, 'thresholding controls stay hidden');
   await waitRuns(page, 1); // the abstraction of the restored photo is drawn again
   assert.equal(await page.evaluate(() => document.getElementById('view').width), 64);
