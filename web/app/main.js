@@ -113,7 +113,13 @@ function holdSavedPhoto(held) {
 // otherwise save the defaults over it: found by the random-interaction test).
 let persistReady = false;
 const inFlight = {}; // name -> value sent by applyValues, not answered yet
-let valuesEpoch = 0; // an undo/redo replaced the values: answers sent before it are stale
+// An undo/redo (every value) or "keep the last settings" (the segmentation
+// values) replaced values: answers to them sent before are stale.
+const nameEpoch = {};
+const bumpEpoch = (name) => {
+  nameEpoch[name] = (nameEpoch[name] || 0) + 1;
+  delete inFlight[name];
+};
 function persist(shown = null) {
   if (!persistReady) return;
   try {
@@ -651,7 +657,8 @@ async function sendNow() {
 // setParams, all or nothing: on success the values become the state, on a
 // refusal the controls go back and the engine's message is shown.
 async function applyValues(batch) {
-  const epoch = valuesEpoch;
+  const epochs = Object.fromEntries(Object.keys(batch).map((k) => [k, nameEpoch[k] || 0]));
+  const stale = (k) => (nameEpoch[k] || 0) !== epochs[k];
   Object.assign(inFlight, batch);
   const answered = () => {
     for (const [k, v] of Object.entries(batch)) if (inFlight[k] === v) delete inFlight[k];
@@ -661,15 +668,15 @@ async function applyValues(batch) {
     await call('setParams', { values: batch });
   } catch (err) {
     answered();
-    if (epoch !== valuesEpoch) return false; // an undo/redo has set the values since
+    const own = Object.fromEntries(Object.entries(batch).filter(([k]) => !stale(k)));
+    if (!Object.keys(own).length) return false; // an undo/redo or a keep has set them since
     showError(err);
-    revertControls(batch);
+    revertControls(own);
     persist(); // refused: what is shown again
     return false;
   }
   answered();
-  if (epoch !== valuesEpoch) return false; // likewise: the step's values stand
-  Object.assign(state.values, batch);
+  for (const [k, v] of Object.entries(batch)) if (!stale(k)) state.values[k] = v; // else the step's value stands
   clearError();
   persist();
   return true;
@@ -876,14 +883,21 @@ $('long-run').addEventListener('click', () => answerLong('run'));
 $('long-keep').addEventListener('click', () => answerLong('keep'));
 // The segmentation settings back to those that last finished (or the
 // defaults when none has, e.g. long settings saved before a reload).
+// Segmentation changes still waiting (the debounce) or on their way are
+// kept out too: they would otherwise be applied after this and saved while
+// the controls show the kept values (found by the random-interaction test).
 async function keepLastSegmentation() {
+  clearTimeout(segTimer);
+  segBatch = {};
+  for (const [name, c] of controls) if (resegments(c.spec)) bumpEpoch(name); // answers sent before: stale
   const batch = {};
   for (const [name, c] of controls) {
     if (!resegments(c.spec)) continue;
     const want =
       state.segmentedWith && name in state.segmentedWith ? state.segmentedWith[name] : c.spec.default;
     const have = name in state.values ? state.values[name] : c.spec.default;
-    if (enumText(c.spec, want) !== enumText(c.spec, have)) batch[name] = want;
+    if (enumText(c.spec, want) !== enumText(c.spec, have) || !sameValue(c.spec, c.get(), want))
+      batch[name] = want;
   }
   await call('setParams', { values: batch });
   for (const [name, v] of Object.entries(batch)) {
@@ -2038,8 +2052,7 @@ async function restoreState(s) {
   clearTimeout(segTimer);
   segBatch = {};
   sendBatch = {};
-  ++valuesEpoch;
-  for (const k of Object.keys(inFlight)) delete inFlight[k];
+  for (const name of controls.keys()) bumpEpoch(name);
   const diff = {};
   let resegment = false;
   for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values), ...pending])) {
