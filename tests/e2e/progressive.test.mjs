@@ -103,6 +103,32 @@ test('progressive: the first picture of a 1024x680 photo under 1 s', async (t) =
   const cancelMs = Date.now() - t0;
   t.diagnostic(`cancelled in ${cancelMs} ms`);
   assert.ok(cancelMs < 1000, `cancel took ${cancelMs} ms`);
+  // A reload does not start the cancelled run again (issue 21): the restored
+  // photo waits, the page says why, and Run starts it.
+  await page.waitForFunction(
+    () => document.body.dataset.state === 'done' || document.body.dataset.state === 'paused',
+    null,
+    {
+      timeout: 30000,
+    },
+  );
+  await page.reload();
+  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled', null, {
+    timeout: 30000,
+  });
+  await page.waitForTimeout(1000);
+  assert.equal(await page.getAttribute('body', 'data-abstract-state'), 'cancelled');
+  assert.equal(await page.getAttribute('body', 'data-abstract-previews'), null, 'no run started');
+  assert.match(await page.textContent('#abstract-status'), /cancelled before the page was reloaded/);
+  assert.equal(await page.$eval('#view', (c) => c.width), 1024, 'the restored photo is shown');
+  await page.click('#abstract-run');
+  await page.waitForFunction(() => Number(document.body.dataset.abstractPreviews || 0) >= 1, null, {
+    timeout: 10000,
+  });
+  await page.click('#abstract-cancel');
+  await page.waitForFunction(() => document.body.dataset.abstractState === 'cancelled', null, {
+    timeout: 5000,
+  });
   assert.deepEqual(problems, []);
 });
 

@@ -34,6 +34,10 @@ export function initAbstractMode(app) {
   let restoring = false; // after Cancel, until the new worker has the photo again
   let debounce = null;
   let resumeOptimiser = false;
+  // A run the user cancelled is not started again by a reload (issue 21): the
+  // restored photo waits for a change or Run. Saved as `cancelled`.
+  let lastCancelled = false;
+  let holdAtStart = saved.mode === 'abstract' && saved.cancelled;
 
   const setState = (s) => {
     document.body.dataset.abstractState = s;
@@ -85,6 +89,14 @@ export function initAbstractMode(app) {
     clearTimeout(debounce);
     debounce = setTimeout(() => run(change), 150);
   }
+  // The run a photo or the mode switch starts by itself; after a reload that
+  // followed a Cancel, the page says so instead.
+  function autoRun() {
+    if (!holdAtStart || !photo) return run(null);
+    holdAtStart = false;
+    status('The last abstraction was cancelled before the page was reloaded: press Run to start it again.');
+    setState('cancelled');
+  }
 
   // ---- runs -------------------------------------------------------------------
   async function run(change) {
@@ -101,6 +113,11 @@ export function initAbstractMode(app) {
       setState('needs-reference');
       status('The palette style needs a reference image: choose one below.');
       return;
+    }
+    holdAtStart = false;
+    if (lastCancelled) {
+      lastCancelled = false;
+      saveState();
     }
     const id = Symbol('run');
     const started = performance.now();
@@ -252,6 +269,8 @@ export function initAbstractMode(app) {
     clearInterval(running.timer);
     running = null;
     restoring = true;
+    lastCancelled = true;
+    saveState();
     $('abstract-cancel').hidden = true;
     status(`Cancelled after ${secs} s.` + (result ? ' The previous result is kept.' : ''));
     setState('cancelled');
@@ -361,7 +380,7 @@ export function initAbstractMode(app) {
       resumeOptimiser = !app.state.paused;
       app.call('pause', {}).catch(() => {});
       showResult();
-      if (!hasResult()) run(null);
+      if (!hasResult()) autoRun();
       else setState('done');
     } else {
       if (running) cancel();
@@ -410,7 +429,7 @@ export function initAbstractMode(app) {
     if (!active) return;
     app.call('pause', {}).catch(() => {}); // after the segment request main.js sent
     showResult();
-    run(null);
+    autoRun();
   });
   document.addEventListener('wholetone:restored', (e) => {
     restoring = false;
@@ -428,7 +447,10 @@ export function initAbstractMode(app) {
 
   function saveState() {
     try {
-      localStorage.setItem(STORE_KEY, JSON.stringify({ values, mode: active ? 'abstract' : 'threshold' }));
+      localStorage.setItem(
+        STORE_KEY,
+        JSON.stringify({ values, mode: active ? 'abstract' : 'threshold', cancelled: lastCancelled }),
+      );
     } catch {
       /* storage disabled */
     }
@@ -460,10 +482,11 @@ export function initAbstractMode(app) {
 }
 
 function loadSaved() {
-  const out = { values: {}, mode: 'threshold' };
+  const out = { values: {}, mode: 'threshold', cancelled: false };
   try {
     const s = JSON.parse(localStorage.getItem(STORE_KEY) || '{}');
     if (s && s.mode === 'abstract') out.mode = 'abstract';
+    out.cancelled = Boolean(s && s.cancelled === true);
     if (s && s.values && typeof s.values === 'object' && !Array.isArray(s.values))
       for (const [k, v] of Object.entries(s.values))
         if ((typeof v === 'number' && Number.isFinite(v)) || typeof v === 'string') out.values[k] = v;
