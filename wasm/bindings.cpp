@@ -620,8 +620,14 @@ class SessionJs {
   }
   // {seconds, cause}: how long segment() would take now (segment/cost.h;
   // seconds on one native core of the reference machine).
-  val estimateSegmentation() const {
-    const wt::SegmentEstimate e = s_.estimateSegmentation();
+  // values (optional): an object of {name: value} changed first, on a copy.
+  val estimateSegmentation(const val& values) const {
+    const wt::SegmentEstimate e = guarded([&]() -> wt::SegmentEstimate {
+      if (values.isUndefined() || values.isNull()) return s_.estimateSegmentation();
+      auto r = s_.estimateSegmentation(paramListFromJs(values, "estimateSegmentation"));
+      throwIfError(r.status());
+      return r.value();
+    });
     val o = val::object();
     o.set("seconds", e.seconds);
     o.set("cause", e.cause);

@@ -42,9 +42,11 @@
 //                                                   requests that need the segmentation wait
 //                                                   for it; a newer segment or photo wins:
 //                                                   error with superseded: true)
-//   estimateSegment {}                              how long `segment` would take now
-//                                                   (reply `estimate`), so the page can
-//                                                   ask before a long one (issue 21)
+//   estimateSegment {values?}                       how long `segment` would take now,
+//                                                   or with values changed (an undo's;
+//                                                   the session keeps its own) (reply
+//                                                   `estimate`), so the page can ask
+//                                                   before a long one (issue 21)
 //   anneal     {}                                   start or resume the optimiser
 //   pause      {}                                   stop the optimiser after the current
 //                                                   slice; replies after a `progress`

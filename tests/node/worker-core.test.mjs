@@ -239,3 +239,23 @@ test('protocol errors: wrong version, unknown type, segment before load', () => 
   assert.match(out[2].message, /no photo loaded/);
   assert.throws(() => Protocol.request('explode', 1, {}), /unknown request type/);
 });
+
+// Issue 21: an undo that segments again is estimated before it runs, with
+// its values on a copy (the session keeps its own).
+test('estimateSegment: now, or with values changed on a copy; bad values are refused', async () => {
+  const h = harness();
+  h.req('load', { bytes: bytes('small.png') });
+  h.req('estimateSegment', {});
+  const now = h.last('estimate');
+  assert.ok(now.seconds > 0 && typeof now.cause === 'string');
+  h.req('estimateSegment', { values: { hs: 96, 'ms-speedup': 'none' } });
+  const long = h.last('estimate');
+  assert.ok(long.seconds > 50 * now.seconds, `${long.seconds} vs ${now.seconds}`);
+  assert.match(long.cause, /Spatial bandwidth 96/);
+  h.req('estimateSegment', {});
+  assert.equal(h.last('estimate').seconds, now.seconds, 'the session kept its values');
+  h.req('estimateSegment', { values: { hs: -1 } });
+  assert.match(h.last('error').message, /hs/);
+  h.req('estimateSegment', { values: 7 });
+  assert.match(h.last('error').message, /values must be an object/);
+});

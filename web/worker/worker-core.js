@@ -178,7 +178,12 @@
       // segment/cost.h: how long `segment` would take with the current
       // parameters (the page asks before a long one).
       estimateSegment(msg) {
-        send('estimate', msg.id, session.estimateSegmentation());
+        if (
+          msg.values !== undefined &&
+          (typeof msg.values !== 'object' || msg.values === null || Array.isArray(msg.values))
+        )
+          throw new Error('estimateSegment: values must be an object of {name: value}');
+        send('estimate', msg.id, session.estimateSegmentation(msg.values === undefined ? null : msg.values));
       },
       preset(msg) {
         session.applyPreset(String(msg.name));

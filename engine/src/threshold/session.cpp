@@ -306,6 +306,16 @@ SegmentEstimate Session::estimateSegmentation() const {
   return wt::estimateSegmentation(params_, w, h);
 }
 
+Result<SegmentEstimate> Session::estimateSegmentation(
+    const std::vector<std::pair<std::string, double>>& values) const {
+  ParamSet next = params_;
+  for (const auto& kv : values) WT_RETURN_IF_ERROR(next.set(kv.first, kv.second));
+  if (!hasImage() || hasGivenLabels()) return SegmentEstimate{};
+  int w = 0, h = 0;
+  workingSize(photo_.width, photo_.height, int64_t(next.get("working-pixels")), w, h);
+  return wt::estimateSegmentation(next, w, h);
+}
+
 Status Session::segmentWorkingCopy(SegmentTimings& t, Stopwatch& clock, CpuStopwatch& cpu,
                                    std::vector<GrownLane>* lanes, const SegmentProgress& progress) {
   const ImageRGBA8& work = working();

@@ -98,6 +98,19 @@ TEST_CASE("cost: the session estimates at the working size segment() would use",
   CHECK(full == Approx(estimateSegmentation(s.params(), 64, 43).seconds));
   REQUIRE(s.setParam("working-pixels", 64 * 43 / 4).isOk());
   CHECK(s.estimateSegmentation().seconds < full / 3);  // about a quarter of the pixels
+
+  // With values changed on a copy: the same as setting them, and the session
+  // keeps its own.
+  const double before = s.estimateSegmentation().seconds;
+  auto with = s.estimateSegmentation({{"hs", 40}, {"working-pixels", 64 * 43}});
+  REQUIRE(with.isOk());
+  CHECK(s.params().get("hs") != 40);
+  CHECK(s.estimateSegmentation().seconds == before);
+  REQUIRE(s.setParams({{"hs", 40}, {"working-pixels", 64 * 43}}).isOk());
+  CHECK(with.value().seconds == Approx(s.estimateSegmentation().seconds));
+  CHECK(with.value().seconds > full);
+  CHECK_FALSE(s.estimateSegmentation({{"hs", -3}}).isOk());  // refused by the registry
+  CHECK_FALSE(s.estimateSegmentation({{"no-such-parameter", 1}}).isOk());
 }
 
 TEST_CASE("segment: the progress hook rises to 1 and never changes the result", "[segment][cost]") {

@@ -143,6 +143,11 @@ class Session {
   // working size it would use (segment/cost.h; 0 seconds with no photo or
   // with given labels), so a caller can ask before a long one.
   SegmentEstimate estimateSegmentation() const;
+  // The same with `values` changed first (a copy of the parameters; the
+  // session is untouched): what an undo or a preset would cost before it is
+  // asked for. A value the registry refuses is the error.
+  Result<SegmentEstimate> estimateSegmentation(
+      const std::vector<std::pair<std::string, double>>& values) const;
   // segment() with "method" regiongrowth, its region growth done elsewhere:
   // `lanes` grown (abstract/abstraction.h growAbstractionLane, style modal)
   // from the working copy (working()) with these parameters, e.g. by the
