@@ -100,3 +100,47 @@ test('long settings: asked for first, asked again after a reload, progress, Canc
   assert.ok(await page.isHidden('#error'), await text(page, 'error'));
   assert.deepEqual(problems, []);
 });
+
+// Found by the random-interaction test (seed 11): an undo pressed during a
+// long segmentation (one that replaced another, so it runs in a restored
+// worker), then Cancel. The undo waits and says so; the newer worker gets
+// the photo before any other request, then the undo runs: back to long
+// settings, it asks first, and "keep" leaves the step undone and the page
+// settled (before: "no photo loaded", or a page stuck "segmenting").
+test('long settings: an undo during a long segmentation, then Cancel; an undo to long settings asks first', async (t) => {
+  const { page, problems } = await openApp(t);
+  await waitDone(page);
+  await page.$eval('#advanced', (d) => (d.open = true));
+  await setLongSettings(page);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.click('#long-run');
+  await page.waitForFunction(() => /Segmenting .* \d+ %/.test(document.getElementById('status').textContent));
+  // A second segmentation change replaces the long run at once, and is asked for.
+  await page.waitForTimeout(1200);
+  await page.fill('[data-param="ms-edge-threshold"] input[type=number]', '0.95');
+  await page.dispatchEvent('[data-param="ms-edge-threshold"] input[type=number]', 'change');
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.click('#long-run');
+  await page.waitForFunction(() => /egmenting .* \d+ %/.test(document.getElementById('status').textContent));
+  await page.keyboard.press('Control+z');
+  await page.waitForFunction(() =>
+    /Undo will run when the segmentation is finished/.test(document.getElementById('status').textContent),
+  );
+  await page.waitForTimeout(1000);
+  await clickCancelTimed(page);
+  // The undo waited for the cancelled restore (none of the page's requests
+  // reaches a worker without the photo) and runs now: back to the long
+  // settings, so it asks first.
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  assert.match(await text(page, 'long-text'), /Spatial bandwidth 96 with Mean shift speed-up none/);
+  await page.waitForTimeout(500);
+  assert.match(await text(page, 'status'), /Waiting for your answer/, 'the question stays the status');
+  await page.click('#long-keep');
+  await page.waitForFunction(() =>
+    /Undo not done: kept the last settings/.test(document.getElementById('notice').textContent),
+  );
+  await waitDone(page);
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.ok(await page.isHidden('#error'), await text(page, 'error'));
+  assert.deepEqual(problems, []);
+});

@@ -296,7 +296,19 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     err.message +=
       `\n  replay: WT_RANDOM_SEED=${SEED} WT_RANDOM_ACTIONS=${ACTIONS} node --test tests/random/` +
       `\n  last actions:\n    ${log.join('\n    ')}` +
-      `\n  status: ${await page.textContent('#status').catch(() => '?')}`;
+      `\n  status: ${await page.textContent('#status').catch(() => '?')}` +
+      `\n  page: ${await page
+        .evaluate(() =>
+          JSON.stringify({
+            dataset: { ...document.body.dataset },
+            cancel: !document.getElementById('cancel').hidden,
+            view: document.getElementById('view').width,
+            abstractStatus: document.getElementById('abstract-status').textContent,
+            error: document.getElementById('error').textContent,
+            notice: document.getElementById('notice').textContent,
+          }),
+        )
+        .catch(() => '?')}`;
     throw err;
   }
   assert.deepEqual(problems, []);

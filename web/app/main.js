@@ -174,8 +174,11 @@ function showNotice(text) {
 function clearNotice() {
   $('notice').hidden = true;
 }
+// While the long-segmentation question is on screen, it is the status
+// (what else happens meanwhile does not replace it).
+let asking = null; // {resolve} while the question is on screen
 const status = (t) => {
-  $('status').textContent = t;
+  if (!asking) $('status').textContent = t;
 };
 // The loading state over the picture: a photo being opened covers the
 // previous one until its own first picture is drawn (or it is refused).
@@ -210,17 +213,47 @@ const engine = createEngineClient({
     document.dispatchEvent(new CustomEvent('wholetone:abstract-picture', { detail: msg })),
   onError: (err) => showError(`The optimiser stopped: ${err.message}`),
   onCrash: (err) => {
-    if (engine.alive) return showError(`${err.message}; restarting it and restoring your work…`);
+    if (engine.alive) {
+      holdCalls(); // the new worker gets the photo back first (restoreEngine)
+      return showError(`${err.message}; restarting it and restoring your work…`);
+    }
+    releaseCalls(); // nothing will restore: they reject, as the engine is gone
     status('The engine could not start.');
     hideLoading();
     showError(`${err.message}. Reload the page to try again.`);
   },
 });
-// Every request goes through here: long ones show Cancel, and finished
-// segmentations are counted (document.body.dataset.segmentations, for tests).
+// Every request goes through here. While a new worker is given back the
+// photo, parameters and fixes (restoreEngine, after a Cancel or a crash),
+// the page's other requests wait for that to end: sent at once, they would
+// reach a worker without the photo ("no photo loaded") or have their values
+// overwritten by the restore's (found by the random-interaction test: an
+// undo during a long segmentation, then Cancel). restoreEngine's own
+// requests use rawCall.
+let callsHeld = null; // {promise, release} from the old worker's end until restoreEngine's
+let workerGen = 0; // counts workers replaced: only the newest one's restore releases the calls
+function holdCalls() {
+  ++workerGen;
+  if (callsHeld) return;
+  let release;
+  const promise = new Promise((r) => (release = r));
+  callsHeld = { promise, release };
+}
+function releaseCalls() {
+  const held = callsHeld;
+  callsHeld = null;
+  if (held) held.release();
+}
 function call(type, fields, transfer) {
+  if (callsHeld) return callsHeld.promise.then(() => call(type, fields, transfer));
+  return rawCall(type, fields, transfer);
+}
+// Long requests show Cancel, and finished segmentations are counted
+// (document.body.dataset.segmentations, for tests).
+function rawCall(type, fields, transfer) {
   const promise = engine.call(type, fields, transfer);
-  if (LONG_CALLS.has(type)) watchLongCall(promise, type);
+  // (an undo or redo that segments again is as long as a segmentation)
+  if (LONG_CALLS.has(type) || (type === 'restore' && fields.resegment)) watchLongCall(promise, type);
   if (type === 'segment' || (type === 'restore' && fields.resegment))
     promise.then(
       () => count('segmentations'),
@@ -324,7 +357,7 @@ function keepPrevious() {
     };
 }
 function cancelWork() {
-  const segmenting = engine.inFlight().includes('segment');
+  const segmenting = engine.inFlight().includes('segment') || restoreResegments;
   const cancelledOpen = opening; // a photo being opened, if any
   opening = null;
   approvedSeg = null; // a long segmentation cancelled is asked for again
@@ -373,6 +406,7 @@ function cancelWork() {
 }
 // Replaces the worker at once (its calls in flight reject as cancelled).
 function stopWorker() {
+  if (!skipRestore) holdCalls(); // restoreEngine gives the new worker the photo first
   longCalls = new Map();
   clearTimeout(cancelTimer);
   $('cancel').hidden = true;
@@ -830,16 +864,23 @@ let segRate = 1.5; // wasm in a browser against the native reference, until meas
 let estimated = null; // {seconds} of the segmentation about to run, scaled
 let approvedSeg = null; // the segmentation settings the user said to run
 let segmenting = null; // {what, t0} while a segmentation runs (its progress)
-let asking = null; // {resolve} while the question is on screen
-const segValuesKey = () =>
+// The segmentation values (with `changed` over state.values), as a key.
+const segValuesKey = (changed = {}) =>
   JSON.stringify(
     [...controls]
       .filter(([, c]) => resegments(c.spec))
-      .map(([name, c]) => [name, name in state.values ? state.values[name] : c.spec.default]),
+      .map(([name, c]) => [
+        name,
+        enumText(
+          c.spec,
+          name in changed ? changed[name] : name in state.values ? state.values[name] : c.spec.default,
+        ),
+      ]),
   );
-async function mayRunSegmentation() {
+// via: the request function (restoreEngine passes rawCall, see call()).
+async function mayRunSegmentation(via = call) {
   for (;;) {
-    const est = await call('estimateSegment', {});
+    const est = await via('estimateSegment', {});
     const seconds = est.seconds * segRate;
     estimated = { seconds: est.seconds };
     // Approved for these settings, this photo and this working size.
@@ -851,7 +892,7 @@ async function mayRunSegmentation() {
       return true;
     }
     if (answer !== 'keep') return false;
-    await keepLastSegmentation();
+    await keepLastSegmentation(via);
   }
 }
 function durationText(s) {
@@ -859,8 +900,26 @@ function durationText(s) {
   if (s < 5400) return `${Math.round(s / 60)} minutes`;
   return `${(s / 3600).toFixed(1)} hours`;
 }
+// An undo or redo that changes segmentation values: estimated with them
+// (on a copy in the engine) and asked for when long; false: not approved.
+async function mayRestoreSegmentation(values) {
+  const est = await call('estimateSegment', { values });
+  const seconds = est.seconds * segRate;
+  const key = `${segValuesKey(values)} ${state.photo?.name} ${est.cause}`;
+  if (seconds <= ASK_ABOVE_S || approvedSeg === key) return true;
+  const answer = await askLongSegmentation(seconds, est.cause);
+  if (answer === 'run') {
+    approvedSeg = key;
+    return true;
+  }
+  // Not run: the page shows what the optimiser does again (its reports
+  // were held back while the question was on screen).
+  if (answer === 'keep' && lastProgress) showProgress(lastProgress);
+  return false;
+}
 function askLongSegmentation(seconds, cause) {
   if (asking) asking.resolve('superseded');
+  asking = null;
   $('long-text').textContent =
     `This segmentation would take about ${durationText(seconds)} (${cause}). ` +
     'Run it, or keep the settings that last worked?';
@@ -886,7 +945,7 @@ $('long-keep').addEventListener('click', () => answerLong('keep'));
 // Segmentation changes still waiting (the debounce) or on their way are
 // kept out too: they would otherwise be applied after this and saved while
 // the controls show the kept values (found by the random-interaction test).
-async function keepLastSegmentation() {
+async function keepLastSegmentation(via = call) {
   clearTimeout(segTimer);
   segBatch = {};
   for (const [name, c] of controls) if (resegments(c.spec)) bumpEpoch(name); // answers sent before: stale
@@ -899,7 +958,7 @@ async function keepLastSegmentation() {
     if (enumText(c.spec, want) !== enumText(c.spec, have) || !sameValue(c.spec, c.get(), want))
       batch[name] = want;
   }
-  await call('setParams', { values: batch });
+  await via('setParams', { values: batch });
   for (const [name, v] of Object.entries(batch)) {
     const c = controls.get(name);
     if (enumText(c.spec, v) === enumText(c.spec, c.spec.default)) delete state.values[name];
@@ -1050,13 +1109,23 @@ function coolingShare(p) {
   const share = Math.log10(t0 / Math.max(1e-300, p.temperature)) / 4;
   return Math.max(0, Math.min(0.99, share));
 }
+let lastProgress = null; // the optimiser's latest report (shown again after a question)
 function onProgress(p) {
   chart.add(p);
   document.body.dataset.chartPoints = String(chart.length);
+  lastProgress = p;
+  showProgress(p);
+  count('progress');
+  if (p.done) explainDue = true; // once its frame is drawn (it follows the progress)
+}
+function showProgress(p) {
   // A report the optimiser sent before the engine took up a long call (a
   // photo, a segmentation) does not overwrite what the page says it is
   // doing: the status never says "Done" while the engine is busy.
   if (busyWith()) return;
+  // Nor while the page asks about a long segmentation (an undo's, asked
+  // while the optimiser finishes its run): the question stays the status.
+  if (asking) return;
   const e = p.best;
   const phase = p.done
     ? 'converged'
@@ -1079,8 +1148,6 @@ function onProgress(p) {
     ` · ${p.steps} steps · ${phase}` +
     (p.run ? ` · run ${p.run + 1}` : '');
   document.body.dataset.state = p.done ? 'done' : p.running ? 'running' : 'paused';
-  count('progress');
-  if (p.done) explainDue = true; // once its frame is drawn (it follows the progress)
 }
 
 // "working at 1154×866 of 4000×3000" (or just the photo's size when it is
@@ -1274,7 +1341,18 @@ async function startStudio(info) {
 // A photo that crashes the engine every time would restart it forever: after
 // two restores in a row that failed, the new engine is left empty.
 let failedRestores = 0;
+let alsoCancelled = null; // "Undo was cancelled.": said again with what is back
 async function restoreEngine(restart = { reason: 'crash' }) {
+  const gen = workerGen;
+  try {
+    await restoreEngineNow(restart);
+  } finally {
+    // The requests that waited go to the restored worker, in order (unless a
+    // newer worker replaced it meanwhile: its restore releases them).
+    if (gen === workerGen) releaseCalls();
+  }
+}
+async function restoreEngineNow(restart) {
   if (skipRestore) {
     skipRestore = false; // a new photo took over (supersedeForPhoto)
     document.dispatchEvent(new CustomEvent('wholetone:restored', { detail: {} }));
@@ -1292,7 +1370,7 @@ async function restoreEngine(restart = { reason: 'crash' }) {
     // replaced a long segmentation): back to the ones that last worked.
     let refused = null;
     try {
-      await call('setParams', { values: state.values });
+      await rawCall('setParams', { values: state.values });
     } catch (err) {
       if (isCancelled(err) || !state.segmentedWith) throw err;
       refused = `${err.message}; back to the settings that last worked.`;
@@ -1300,12 +1378,12 @@ async function restoreEngine(restart = { reason: 'crash' }) {
       for (const [name, c] of controls) c.set(name in state.values ? state.values[name] : c.spec.default);
       showMethodParams();
       persist();
-      await call('setParams', { values: state.values });
+      await rawCall('setParams', { values: state.values });
     }
     let loaded = null; // the photo as the new worker decoded it
-    if (state.photo?.kind === 'bytes') loaded = await call('load', { bytes: state.photo.bytes.slice(0) });
+    if (state.photo?.kind === 'bytes') loaded = await rawCall('load', { bytes: state.photo.bytes.slice(0) });
     else if (state.photo)
-      loaded = await call('setImage', {
+      loaded = await rawCall('setImage', {
         pixels: state.photo.pixels.slice(0),
         width: state.photo.width,
         height: state.photo.height,
@@ -1323,20 +1401,20 @@ async function restoreEngine(restart = { reason: 'crash' }) {
     }
     if (state.photo) {
       const featureFixes = state.featureFixes; // the new engine has none yet
-      if (painter.hasFeatures()) await pushFeatures();
-      if (!(await mayRunSegmentation())) return; // a newer photo took over
+      if (painter.hasFeatures()) await pushFeatures(rawCall);
+      if (!(await mayRunSegmentation(rawCall))) return; // a newer photo took over
       segmenting = { what: `Restoring ${state.photo.name}: segmenting`, t0: performance.now() };
-      const r = await call('segment', {}).finally(() => {
+      const r = await rawCall('segment', {}).finally(() => {
         segmenting = null;
       });
       calibrate(r.ms);
       document.body.dataset.regions = r.regions;
-      for (const f of featureFixes) await call('fixFeature', f);
+      for (const f of featureFixes) await rawCall('fixFeature', f);
       state.featureFixes = featureFixes;
       renderFeatureFixes();
       updateFixCount();
-      for (const f of state.fixes) await call('fix', f);
-      if (state.view !== 'result') drawFrame(await call('view', { view: state.view }));
+      for (const f of state.fixes) await rawCall('fix', f);
+      if (state.view !== 'result') drawFrame(await rawCall('view', { view: state.view }));
       // It segments: adopted, as a finished opening would be.
       state.previous = null;
       adoptPhoto();
@@ -1351,7 +1429,9 @@ async function restoreEngine(restart = { reason: 'crash' }) {
       ? `${state.photo.name} is back${n ? ` with its ${n} fix${n === 1 ? '' : 'es'}` : ''}.`
       : 'no photo is open.';
     // In the notice line: the status line goes on with what the optimiser does.
-    const said = restart.reason === 'cancel' ? `Cancelled; ${what}` : `The engine was restarted; ${what}`;
+    let said = restart.reason === 'cancel' ? `Cancelled; ${what}` : `The engine was restarted; ${what}`;
+    if (alsoCancelled) said += ` ${alsoCancelled}`; // an undo that waited for the cancelled call
+    alsoCancelled = null;
     if (quietRestore) quietRestore = false;
     else if (state.photo) showNotice(said);
     else status(said);
@@ -1672,16 +1752,16 @@ new MutationObserver(() => viewport.layout()).observe($('feature-overlay'), {
   attributes: true,
   attributeFilter: ['width', 'height'],
 });
-async function pushFeatures() {
+async function pushFeatures(via = call) {
   const m = painter.map();
   if (m) {
     const copy = m.slice();
-    const r = await call('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [
+    const r = await via('setFeatures', { values: copy.buffer, width: state.width, height: state.height }, [
       copy.buffer,
     ]);
     featuresInEngine(r);
   } else {
-    await call('clearFeatures', {});
+    await via('clearFeatures', {});
     featuresInEngine({ ids: [], featureFixes: [] });
   }
 }
@@ -2048,11 +2128,10 @@ async function restoreState(s) {
   // the present this step leaves: dropped, and compared by what the controls
   // show, so none of them comes back after the step (found by the random-
   // interaction test: an undo within a segmentation's debounce).
-  const pending = [...Object.keys(segBatch), ...Object.keys(sendBatch), ...Object.keys(inFlight)];
-  clearTimeout(segTimer);
-  segBatch = {};
-  sendBatch = {};
-  for (const name of controls.keys()) bumpEpoch(name);
+  // A value sent and not answered may already be in the engine: it gets the
+  // step's value too.
+  const sent = new Set(Object.keys(inFlight));
+  const pending = [...Object.keys(segBatch), ...Object.keys(sendBatch), ...sent];
   const diff = {};
   let resegment = false;
   for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values), ...pending])) {
@@ -2060,11 +2139,26 @@ async function restoreState(s) {
     if (!c) continue;
     const want = enumText(c.spec, name in s.values ? s.values[name] : c.spec.default);
     const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
-    if (want === have && sameValue(c.spec, c.get(), want)) continue;
-    if (want === have) continue;
-    diff[name] = want;
-    if (resegments(c.spec)) resegment = true;
+    if (want === have && sameValue(c.spec, c.get(), want) && !sent.has(name)) continue;
+    diff[name] = want; // (also a control showing a change not applied yet: it goes back)
+    if (resegments(c.spec) && (want !== have || sent.has(name))) resegment = true;
   }
+  // A step back to segmentation settings estimated as long is asked for
+  // first, as any segmentation is (issue 21); "keep" leaves the step undone
+  // and the page as it was.
+  const segDiff = Object.fromEntries(
+    Object.entries(diff).filter(
+      ([n]) =>
+        resegments(controls.get(n).spec) &&
+        !sameValue(controls.get(n).spec, state.values[n] ?? controls.get(n).spec.default, diff[n]),
+    ),
+  );
+  if (Object.keys(segDiff).length && !(await mayRestoreSegmentation(segDiff)))
+    throw Object.assign(new Error('kept the last settings'), { kept: true });
+  clearTimeout(segTimer);
+  segBatch = {};
+  sendBatch = {};
+  for (const name of controls.keys()) bumpEpoch(name);
   const featuresDiffer = s.features !== painter.snapshot();
   // The worker keeps the assignment buffer of a snapshot: send a copy.
   const fields = {
@@ -2081,8 +2175,10 @@ async function restoreState(s) {
   }
   if (fields.resegment) chart.reset();
   restoreResegments = fields.resegment;
+  if (fields.resegment) segmenting = { what: 'Segmenting again for the step', t0: performance.now() };
   const r = await call('restore', fields).finally(() => {
     restoreResegments = false;
+    if (fields.resegment) segmenting = null;
   });
   state.values = { ...s.values };
   setControls(diff);
@@ -2119,8 +2215,10 @@ function runHistory(kind) {
     },
     (err) =>
       isCancelled(err)
-        ? showNotice(`${kind === 'undo' ? 'Undo' : 'Redo'} was cancelled.`)
-        : showError(`${kind} failed: ${err.message}`),
+        ? showNotice((alsoCancelled = `${kind === 'undo' ? 'Undo' : 'Redo'} was cancelled.`))
+        : err.kept
+          ? showNotice(`${kind === 'undo' ? 'Undo' : 'Redo'} not done: kept the last settings.`)
+          : showError(`${kind} failed: ${err.message}`),
   );
 }
 $('undo').addEventListener('click', () => runHistory('undo'));
