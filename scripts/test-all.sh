@@ -59,6 +59,12 @@ tier "4. browser (Playwright + /usr/bin/chromium)"
 node --test --test-concurrency=1 tests/e2e/ > "$log/e2e.log" 2>&1
 grep -E '^not ok|^# (pass|fail)' "$log/e2e.log" | cut -c1-300; count_node "$log/e2e.log" "browser tests"
 
+tier "4b. random interaction in the browser (seed ${WT_RANDOM_SEED:-20261223}, ${WT_RANDOM_ACTIONS:-120} actions)"
+node --test tests/random/ > "$log/random.log" 2>&1
+grep -E '^not ok|^# (pass|fail)' "$log/random.log" | cut -c1-300
+grep -E '^    replay: ' "$log/random.log" | head -1
+count_node "$log/random.log" "random interaction"
+
 tier "5. fuzzing (libFuzzer + ASan + UBSan, ${WT_FUZZ_SECONDS:-25} s per target)"
 bash scripts/fuzz.sh "${WT_FUZZ_SECONDS:-25}" > "$log/fuzz.log" 2>&1
 grep -E '^fuzz ' "$log/fuzz.log" | cut -c1-300

@@ -9,10 +9,10 @@
 //
 //   npm run test:random        (or WT_RANDOM_SEED=N WT_RANDOM_ACTIONS=M node --test tests/random/)
 //
-// replays a run (a failure prints that command with its seed and every
-// action). Not yet in `npm test`: some seeds (20261223, 11) still find a
-// short window around the long-segmentation question in which a working-size
-// value shown is not the one saved (issue 21's note).
+// replays a run (a failure prints that command with its seed, every action
+// and the page's state). `npm test` runs it as its own tier (seed 20261223,
+// 120 actions, about 4-5 minutes). A seed replays the same actions; their
+// interleaving with the engine depends on timing.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
