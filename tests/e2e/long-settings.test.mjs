@@ -144,3 +144,45 @@ test('long settings: an undo during a long segmentation, then Cancel; an undo to
   assert.ok(await page.isHidden('#error'), await text(page, 'error'));
   assert.deepEqual(problems, []);
 });
+
+// Issue 21 item 2: Cancel during an import. A settings file whose
+// segmentation is long is asked for; Cancel while it runs goes back to the
+// segmentation that last finished and keeps the file's other values, saved
+// as shown, and a reload brings back exactly that.
+test('long settings: Cancel during an imported settings file keeps its other values, saved as shown', async (t) => {
+  const { page, problems } = await openApp(t);
+  await waitDone(page);
+  await page.$eval('#advanced', (d) => (d.open = true));
+  const file = {
+    name: 'long.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(
+      JSON.stringify({
+        format: 'wholetone-settings',
+        version: 1,
+        values: { hs: 96, 'ms-speedup': 'none', 'w-col': 3 },
+      }),
+    ),
+  };
+  await page.setInputFiles('#import-settings', file);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.click('#long-run');
+  await page.waitForFunction(() => /Segmenting .* \d+ %/.test(document.getElementById('status').textContent));
+  const ms = await clickCancelTimed(page);
+  assert.ok(ms < 1000, `cancel took ${ms} ms`);
+  await waitDone(page);
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.equal(await shownValue(page, 'ms-speedup'), 'high');
+  assert.equal(await shownValue(page, 'w-col'), '3', "the file's other value stays");
+  const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('wholetone-settings')).values);
+  assert.equal(saved['w-col'], 3);
+  assert.ok(!('hs' in saved) || saved.hs === 7, `saved hs ${saved.hs}`);
+  assert.ok(await page.isHidden('#error'), await text(page, 'error'));
+  await page.reload();
+  await waitDone(page);
+  await page.$eval('#advanced', (d) => (d.open = true));
+  assert.equal(await shownValue(page, 'hs'), '7');
+  assert.equal(await shownValue(page, 'w-col'), '3');
+  assert.ok(await page.isHidden('#long-offer'), 'nothing long to ask about');
+  assert.deepEqual(problems, []);
+});
