@@ -366,17 +366,8 @@ function cancelWork() {
     ++openSeq; // its reply, if one was on its way, is not taken
     if (!cancelledOpen.saved) rememberOpening(null);
   }
-  if (segmenting && state.segmentedWith) {
-    // Back to the segmentation settings that last finished (the others are kept).
-    for (const [name, c] of controls) {
-      if (!resegments(c.spec)) continue;
-      if (name in state.segmentedWith) state.values[name] = state.segmentedWith[name];
-      else delete state.values[name];
-      c.set(name in state.values ? state.values[name] : c.spec.default);
-    }
-    showMethodParams();
-    persist();
-  }
+  // Back to the segmentation settings that last finished (the others are kept).
+  if (segmenting && state.segmentedWith) showSegValues(lastWorkingSegValues());
   if (state.previous && state.previous.photo) {
     previousFeatures(state.previous);
     Object.assign(state, state.previous);
@@ -950,16 +941,29 @@ async function keepLastSegmentation(via = call) {
   segBatch = {};
   for (const [name, c] of controls) if (resegments(c.spec)) bumpEpoch(name); // answers sent before: stale
   const batch = {};
-  for (const [name, c] of controls) {
-    if (!resegments(c.spec)) continue;
-    const want =
-      state.segmentedWith && name in state.segmentedWith ? state.segmentedWith[name] : c.spec.default;
+  for (const [name, want] of Object.entries(lastWorkingSegValues())) {
+    const c = controls.get(name);
     const have = name in state.values ? state.values[name] : c.spec.default;
     if (enumText(c.spec, want) !== enumText(c.spec, have) || !sameValue(c.spec, c.get(), want))
       batch[name] = want;
   }
   await via('setParams', { values: batch });
-  for (const [name, v] of Object.entries(batch)) {
+  showSegValues(batch);
+}
+// The segmentation values that last finished (state.segmentedWith; the
+// defaults where it has none, or when nothing has finished yet).
+function lastWorkingSegValues() {
+  const out = {};
+  for (const [name, c] of controls)
+    if (resegments(c.spec))
+      out[name] =
+        state.segmentedWith && name in state.segmentedWith ? state.segmentedWith[name] : c.spec.default;
+  return out;
+}
+// Segmentation values become the state and are shown and saved (a value
+// equal to its default is kept as "not changed").
+function showSegValues(values) {
+  for (const [name, v] of Object.entries(values)) {
     const c = controls.get(name);
     if (enumText(c.spec, v) === enumText(c.spec, c.spec.default)) delete state.values[name];
     else state.values[name] = v;
