@@ -53,6 +53,7 @@ add_library(wt_engine STATIC
   src/threshold/anneal.cpp
   src/threshold/morphology.cpp
   src/threshold/edge_lines.cpp
+  src/threshold/connect.cpp
   src/threshold/postprocess.cpp
   src/threshold/fixes.cpp
   src/threshold/report.cpp

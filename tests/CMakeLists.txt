@@ -47,6 +47,7 @@ add_executable(wt_tests
   unit/threshold/test_working_copy.cpp
   unit/threshold/test_threshold_quality.cpp
   unit/threshold/test_export.cpp
+  unit/threshold/test_connect.cpp
   # abstract
   unit/abstract/test_seeds.cpp
   unit/abstract/test_growth.cpp

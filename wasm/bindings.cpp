@@ -26,6 +26,7 @@
 #include "wholetone/core/params.h"
 #include "wholetone/core/version.h"
 #include "wholetone/imgproc/resize.h"
+#include "wholetone/threshold/report.h"
 #include "wholetone/threshold/session.h"
 
 using emscripten::val;
@@ -755,6 +756,8 @@ class SessionJs {
         s_.renderSegments(frame_);
       else if (view == "mean")
         s_.renderMeanColours(frame_);
+      else if (view == "islands")
+        s_.renderIslands(frame_);
       else
         throwJsError("unknown view '" + view + "'");
       return copyOut(frame_.pixels);
@@ -777,6 +780,15 @@ class SessionJs {
     });
   }
   std::string reportJson() const { return s_.reportJson(); }
+  // "connect" of the last picture rendered or exported (report.h's
+  // "connect" object), "null" when connect is none.
+  std::string connectJson() const {
+    const wt::ConnectResult& c = s_.lastConnect();
+    if (c.colour == wt::ConnectColour::None) return "null";
+    wt::JsonWriter w;
+    wt::writeConnectJson(w, c);
+    return w.str();
+  }
   // The last abstraction of this photo at the photo's full size
   // (AbstractSession::exportPng / exportSvg): "png" gives bytes, "svg" text.
   val exportAbstraction(const std::string& format) {
@@ -987,6 +999,7 @@ EMSCRIPTEN_BINDINGS(wholetone) {
       .function("exportPng", &SessionJs::exportPng)
       .function("exportSvg", &SessionJs::exportSvg)
       .function("reportJson", &SessionJs::reportJson)
+      .function("connectJson", &SessionJs::connectJson)
       .function("exportAbstraction", &SessionJs::exportAbstraction)
       .function("abstract", &SessionJs::abstract)
       .function("abstractWithProgress", &SessionJs::abstractWithProgress)

@@ -26,8 +26,9 @@
 namespace wt::cli {
 namespace {
 
-const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "working", "energy",
-                                          "anneal",         "post",   "trace",   "threads"};
+const std::vector<std::string> kGroups = {kSegmenterGroups, "limits", "working",
+                                          "energy",         "anneal", "post",
+                                          "connect",        "trace",  "threads"};
 
 // Prefixes a failed status with the file it came from.
 Status inFile(const std::string& path, const Status& s) {
@@ -46,6 +47,7 @@ Status runThreshold(const Args& a) {
   std::vector<std::pair<std::string, double>> flags(a.params.explicitValues().begin(),
                                                     a.params.explicitValues().end());
   WT_RETURN_IF_ERROR(s.setParams(flags));
+  WT_RETURN_IF_ERROR(checkFrameHasConnect(s.params()));
 
   const DecodeOptions options = decodeOptionsFrom(s.params());
   auto bytes = readFileBytes(path);
@@ -144,6 +146,7 @@ Status runThreshold(const Args& a) {
   report.cpuTimings = {{"decode", decodeCpuMs}, {"segment", st.segmentCpu}, {"graph", st.graphCpu},
                        {"anneal", annealCpuMs}, {"post", postCpuMs},        {"vector", vectorCpuMs},
                        {"write", writeCpuMs},   {"total", totalCpu.ms()}};
+  report.connect = &pic.connect;
   if (a.has("report"))
     WT_RETURN_IF_ERROR(writeText(a.get("report"), thresholdReportJson(s, report)));
   if (a.has("json")) {
@@ -158,6 +161,11 @@ Status runThreshold(const Args& a) {
         path.c_str(), s.segmenterName().c_str(), s.graph().numRegions, s.graph().edges.size(),
         e.total, e.col, e.area, e.alike, e.opp, e.group, static_cast<long long>(pr.steps),
         annealMs);
+    if (pic.connect.colour != ConnectColour::None)
+      std::printf("connect %s: %d islands, %zu bridges, %lld pixels long, %d piece(s)\n",
+                  connectColourName(pic.connect.colour), pic.connect.islands,
+                  pic.connect.bridges.size(), static_cast<long long>(pic.connect.bridgeLength),
+                  pic.connect.pieces);
   }
   return Status::ok();
 }

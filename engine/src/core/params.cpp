@@ -260,6 +260,24 @@ const std::vector<ParamSpec> kParams = {
    "Width of the edge lines in pixels; needs Outline edges below 1.", "post", "",
    ParamApply::Picture, "", ""},
 
+  // ---- material that holds together (issue 19; threshold/connect.h) ----------
+  {"connect", T::Enum, 0, 0, 2, 1, "Hold together",
+   "none: the picture as optimised; black: all black (with the frame) is one connected piece, for papercuts; white: all white is, for stencils. Islands are joined by bridges.",
+   "connect", "none,black,white",
+   ParamApply::Picture, "", ""},
+  {"frame", T::Int, 0, 0, 1000, 1, "Frame (pixels)",
+   "A border this many pixels wide, in the Hold together colour, around the picture and part of its one piece (0: none); needs Hold together.",
+   "connect", "",
+   ParamApply::Picture, "", ""},
+  {"bridge-width", T::Int, 3, 2, 200, 1, "Bridge width (pixels)",
+   "Width of the strips that join islands, in pixels of the optimised picture (at least 2: anything narrower is removed, it could not be cut); needs Hold together.",
+   "connect", "",
+   ParamApply::Picture, "", ""},
+  {"bridge-mm", T::Float, 0, 0, 100, 0.1, "Bridge width (mm)",
+   "Width of the bridges in millimetres at the print size given by Width (mm); 0 uses Bridge width (pixels); needs Hold together and Width (mm).",
+   "connect", "",
+   ParamApply::Picture, "", ""},
+
   // ---- vectorisation (Selinger 2003) ------------------------------------------
   {"turdsize", T::Int, 2, 0, 100000, 1, "Speckle size",
    "Paths enclosing this many pixels or fewer are dropped (potrace's turdsize).", "trace", "",

@@ -1,6 +1,7 @@
 // postprocess.cpp - section 5 of Xu & Kaplan 2008. See postprocess.h.
 #include "wholetone/threshold/postprocess.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wholetone/core/image_io.h"
@@ -9,6 +10,20 @@
 #include "wholetone/vector/raster.h"
 
 namespace wt {
+
+namespace {
+
+// The tracer's options; with "connect" on, corners are kept (alphamax 0):
+// the curve smoothing can cut sub-pixel slivers of the chosen colour off at
+// the picture's edge and at corners, which would be loose pieces under a
+// cutter (the rsvg-convert check of tests/unit/threshold/test_connect.cpp).
+TraceOptions traceOptionsFor(const ParamSet& params) {
+  TraceOptions o = traceOptionsFromParams(params);
+  if (params.getChoice("connect") != "none") o.alphaMax = 0;
+  return o;
+}
+
+}  // namespace
 
 Result<Picture> postProcess(const LabelImage& labels, const RegionGraph& g,
                             const std::vector<uint8_t>& assignment,
@@ -30,6 +45,21 @@ Result<Picture> postProcess(const LabelImage& labels, const RegionGraph& g,
   auto bitmap = renderRegions(labels, out.black);
   if (!bitmap) return bitmap.status();
   out.bitmap = bitmap.take();
+  // Material that holds together (issue 19): one piece of the chosen colour.
+  auto connect = connectOptionsFromParams(params, labels.width, labels.height);
+  if (!connect) return connect.status();
+  if (connect.value().colour != ConnectColour::None) {
+    if (!out.lines.empty()) {
+      drawStrokes(out.bitmap, out.lines, out.lineWidth, 1.0);
+      out.lines.clear();
+    }
+    std::vector<float> tone(labels.size());
+    for (size_t i = 0; i < labels.size(); ++i)
+      tone[i] = std::min(1.f, std::max(0.f, g.lab[size_t(labels.labels[i])].L / 100.f));
+    auto joined = connectBitmap(out.bitmap, tone, connect.value());
+    if (!joined) return joined.status();
+    out.connect = joined.take();
+  }
   return out;
 }
 
@@ -41,7 +71,7 @@ std::vector<uint8_t> picturePng(const Picture& p) {
 
 Result<std::string> pictureSvg(const Picture& p, const ParamSet& params) {
   // Vectorisation (section 5, last paragraph; Selinger 2003).
-  auto tr = traceBitmap(p.bitmap, traceOptionsFromParams(params));
+  auto tr = traceBitmap(p.bitmap, traceOptionsFor(params));
   if (!tr) return tr.status();
   return writeSvg(tr.value(), svgOptionsFromParams(params), p.lines);
 }
@@ -67,7 +97,7 @@ Result<std::vector<uint8_t>> picturePngAt(const Picture& p, const ParamSet& para
                                           int outH) {
   WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
   WT_RETURN_IF_ERROR(checkPicture(p));
-  auto tr = traceBitmap(p.bitmap, traceOptionsFromParams(params));
+  auto tr = traceBitmap(p.bitmap, traceOptionsFor(params));
   if (!tr) return tr.status();
   RenderOptions ro;
   ro.rule = svgOptionsFromParams(params).fillRule;
@@ -81,7 +111,7 @@ Result<std::vector<uint8_t>> picturePngAt(const Picture& p, const ParamSet& para
 Result<std::string> pictureSvgAt(const Picture& p, const ParamSet& params, int outW, int outH) {
   WT_RETURN_IF_ERROR(checkOutputSize(outW, outH));
   WT_RETURN_IF_ERROR(checkPicture(p));
-  auto traced = traceBitmap(p.bitmap, traceOptionsFromParams(params));
+  auto traced = traceBitmap(p.bitmap, traceOptionsFor(params));
   if (!traced) return traced.status();
   Tracing tr = traced.take();
   const double sx = double(outW) / p.bitmap.width, sy = double(outH) / p.bitmap.height;

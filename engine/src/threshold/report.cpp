@@ -12,6 +12,27 @@ void writeEnergyJson(JsonWriter& w, const EnergyBreakdown& e) {
   w.endObject();
 }
 
+void writeConnectJson(JsonWriter& w, const ConnectResult& c) {
+  w.beginObject();
+  w.key("colour").value(connectColourName(c.colour)).key("frame").value(c.frame);
+  w.key("bridgeWidth").value(c.bridgeWidth).key("islands").value(c.islands);
+  w.key("islandPixels").value(c.islandPixels).key("bridges").value(int64_t(c.bridges.size()));
+  w.key("bridgeLength").value(c.bridgeLength).key("paintedPixels").value(c.paintedPixels);
+  w.key("thinPixels").value(c.thinPixels).key("pieces").value(c.pieces);
+  w.key("links").beginArray();
+  for (const ConnectBridge& b : c.bridges)
+    w.beginObject()
+        .key("from")
+        .value(b.from)
+        .key("to")
+        .value(b.to)
+        .key("length")
+        .value(b.length)
+        .endObject();
+  w.endArray();
+  w.endObject();
+}
+
 std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& opt) {
   const RegionGraph& g = s.graph();
   JsonWriter w;
@@ -63,6 +84,15 @@ std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& 
         .value(s.featureRegionCount(f.feature))
         .endObject();
   w.endArray();
+  if (s.isSegmented() && s.params().getChoice("connect") != "none") {
+    if (opt.connect) {
+      w.key("connect");
+      writeConnectJson(w, *opt.connect);
+    } else if (auto pic = s.picture()) {
+      w.key("connect");
+      writeConnectJson(w, pic.value().connect);
+    }
+  }
   if (!opt.timings.empty()) {
     w.key("timings").beginObject();
     for (const auto& t : opt.timings) w.key(t.first).value(t.second);

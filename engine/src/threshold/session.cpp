@@ -613,7 +613,23 @@ Result<Picture> Session::picture() const {
   WT_RETURN_IF_ERROR(requireSegmented());
   std::vector<int8_t> fixedMask(size_t(graph_.numRegions));
   for (int i = 0; i < graph_.numRegions; ++i) fixedMask[size_t(i)] = int8_t(annealer_.fixed(i));
-  return postProcess(labels_, graph_, annealer_.best(), fixedMask, params_);
+  auto pic = postProcess(labels_, graph_, annealer_.best(), fixedMask, params_);
+  lastConnect_ = pic ? pic.value().connect : ConnectResult();
+  return pic;
+}
+
+void Session::renderIslands(ImageRGBA8& out) const {
+  renderResult(out);
+  if (!isSegmented() || lastConnect_.marks.size() != labels_.size()) return;
+  for (size_t i = 0; i < labels_.size(); ++i) {
+    const uint8_t m = lastConnect_.marks[i];
+    if (m == 0) continue;
+    uint8_t* p = &out.pixels[4 * i];
+    if (m == 1)  // an island, before bridging
+      p[0] = 230, p[1] = 30, p[2] = 30;
+    else  // a bridge or the frame
+      p[0] = 20, p[1] = 110, p[2] = 240;
+  }
 }
 
 void Session::renderResult(ImageRGBA8& out) const {

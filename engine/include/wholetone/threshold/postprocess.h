@@ -16,6 +16,10 @@
 // for byte. Neither ever falls back to the bitmap's size: a bad size is an
 // error.
 //
+// With "connect" black or white (connect.h) the bitmap, after the edge
+// lines are drawn into it, gets the frame and the bridges that make the
+// chosen colour one piece; PNG and SVG are both drawn from that bitmap.
+//
 // Parameters: registry groups "post" and "trace". Fixed regions (fixedMask:
 // -1 free, 0 white, 1 black) are never changed by the morphology.
 // Complexity: morphology O(iterations * (N + E)); raster O(W*H); tracing as
@@ -33,6 +37,7 @@
 #include "wholetone/core/image.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
+#include "wholetone/threshold/connect.h"
 #include "wholetone/threshold/region_graph.h"
 #include "wholetone/vector/svg.h"
 #include "wholetone/vector/trace.h"
@@ -44,6 +49,11 @@ struct Picture {
   Bitmap bitmap;                      // every pixel of region i drawn in black[i]
   std::vector<StrokedOutline> lines;  // edge lines (empty when "edge-lines" is 1)
   double lineWidth = 1.5;
+  // "connect" (connect.h): islands found, bridges painted into the bitmap.
+  // With connect on, the edge lines are drawn into the bitmap first (and
+  // `lines` is empty), so that they are part of what is connected and the
+  // SVG traces them as fills.
+  ConnectResult connect;
 };
 
 Result<Picture> postProcess(const LabelImage& labels, const RegionGraph& g,

@@ -7,8 +7,11 @@
 //   "energy":{"total","col","area","alike","opp","group"} (of the best
 //   assignment, recomputed from scratch), "temperature","temperatureSteps",
 //   "visits","runs","phase","done","fixes":[{"x","y","value"}],
-//   "featureFixes":[{"feature","value","regions"}]} and, when
-//   given, "timings":{stage: ms}. Without the assignment (options) it is the
+//   "featureFixes":[{"feature","value","regions"}]}, with "connect" black
+//   or white also "connect":{"colour","frame","bridgeWidth","islands",
+//   "islandPixels","bridges","bridgeLength","paintedPixels","thinPixels","pieces",
+//   "links":[{"from","to","length"}]} (connect.h; pixels of the optimised
+//   picture), and, when given, "timings":{stage: ms}. Without the assignment (options) it is the
 //   CLI's --json summary, which adds the annealer's rates.
 // regionGraphJson: {"format":"wholetone-graph/1","width","height",
 //   "regions":[{"area","lab":[L,a,b],"dBlack","dWhite","feature","fixed"}],
@@ -37,7 +40,12 @@ struct ThresholdReportOptions {
   std::vector<std::pair<std::string, double>> cpuTimings;
   // > 0: also "sweepsPerSec" and "visitsPerSec" over this annealing time.
   double annealMs = 0;
+  // The picture's connect result when the caller has it (else, with
+  // "connect" on, the report computes the picture).
+  const ConnectResult* connect = nullptr;
 };
+
+void writeConnectJson(JsonWriter& w, const ConnectResult& c);
 
 void writeEnergyJson(JsonWriter& w, const EnergyBreakdown& e);
 std::string thresholdReportJson(const Session& s, const ThresholdReportOptions& options = {});

@@ -198,6 +198,13 @@ class Session {
   Result<Picture> picture() const;
   // That picture as RGBA (black and white, edge lines drawn).
   void renderResult(ImageRGBA8& out) const;
+  // The "islands" view: that picture with, under "connect" (connect.h), the
+  // islands of the chosen colour as they were before bridging in red and
+  // the bridges and frame in blue; without connect, the result.
+  void renderIslands(ImageRGBA8& out) const;
+  // The connect result of the last picture made by picture() (a default,
+  // colour None, before the first or when connect is none).
+  const ConnectResult& lastConnect() const { return lastConnect_; }
   // Exports at the photo's full size: the working-size picture when there
   // is no working copy (the bitmap itself, exactly), else rendered from its
   // traced paths at the photo's size (postprocess.h picturePngAt); the SVG's
@@ -251,6 +258,7 @@ class Session {
   std::vector<int32_t> featureIds_;     // distinct values >= 0 of features_
   std::vector<int32_t> regionFeature_;  // per region: its feature map value (empty: none)
   SegmentTimings timings_;
+  mutable ConnectResult lastConnect_;  // of the last picture(), see lastConnect()
 };
 
 }  // namespace wt
