@@ -60,7 +60,9 @@
 //                                                   list, threshold/fixes.h) and start a
 //                                                   fresh run with them pinned
 //   clearFixes {}                                   every fix, by point and by feature
-//   view       {view}                               'result' | 'segments' | 'mean' | 'original'
+//   view       {view}                               'result' | 'segments' | 'mean' | 'original' |
+//                                                   'islands' (connect: islands before
+//                                                   bridging red, bridges and frame blue)
 //   export     {format}                             'png' | 'svg', at the photo's full size
 //   exportAbstraction {format}                      the last abstraction of this photo at
 //                                                   the photo's full size: 'png' | 'svg'
@@ -133,8 +135,10 @@
 //                                                   the settings that make it long, in the
 //                                                   registry's words
 //   progress   {temperature, energy, best, steps, visits, phase, done, running}
-//   frame      {width, height, pixels, view}        an image to draw (transferred copy), at
-//                                                   the working size; `fixed: true` on the
+//   frame      {width, height, pixels, view, connect}  an image to draw (transferred copy), at
+//                                                   the working size; `connect` (result and
+//                                                   islands views): the report's "connect"
+//                                                   object, or null; `fixed: true` on the
 //                                                   result frame sent right after a fix
 //                                                   (before its `fixed` reply)
 // Coordinates: every x, y in requests and replies (fix, fixed, restore's
@@ -226,7 +230,7 @@
       'restored',
     ],
     abstractStyles: ['modal', 'rdp', 'fourier', 'bw', 'palette'],
-    views: ['result', 'segments', 'mean', 'original'],
+    views: ['result', 'segments', 'mean', 'original', 'islands'],
     fixValues: { free: -1, white: 0, black: 1 },
     // Builds a request; throws on an unknown type so typos fail loudly.
     request(type, id, fields) {

@@ -485,6 +485,8 @@ function buildControls(specs) {
     else add(annealMore, s);
   }
   shown.filter((s) => s.group === 'post').forEach((s) => add($('post-controls'), s));
+  const connectSummary = $('connect-summary');
+  shown.filter((s) => s.group === 'connect').forEach((s) => add($('connect-controls'), s, connectSummary));
   shown.filter((s) => s.group === 'trace').forEach((s) => add($('trace-controls'), s));
   for (const p of specs.presets) $('preset').append(new Option(p.name, p.name));
   showMethodParams();
@@ -515,6 +517,14 @@ function buildControls(specs) {
 const current = (name) => {
   const c = controls.get(name);
   return Number(enumText(c.spec, name in state.values ? state.values[name] : defaultValue(c.spec)));
+};
+// "Hold together" on (connect black or white)?
+const connectOn = () => {
+  const c = controls.get('connect');
+  return (
+    !!c &&
+    enumText(c.spec, 'connect' in state.values ? state.values.connect : defaultValue(c.spec)) !== 'none'
+  );
 };
 function clearWhys() {
   for (const el of document.querySelectorAll('.param .why')) el.textContent = '';
@@ -547,6 +557,12 @@ function cannotShow(spec) {
     return 'No effect while "Remove black specks" and "Fill white holes" are both 0.';
   if (name === 'line-width' && current('edge-lines') >= 1)
     return 'No effect while "Outline edges" is 1 (no lines).';
+  if (['frame', 'bridge-width', 'bridge-mm'].includes(name) && !connectOn())
+    return 'No effect while "Hold together" is none.';
+  if (name === 'bridge-mm' && current('physical-width') === 0)
+    return 'No effect while "Width (mm)" (Vector and PNG options) is 0: there is no print size to measure millimetres in.';
+  if (name === 'bridge-width' && connectOn() && current('bridge-mm') > 0 && current('physical-width') > 0)
+    return 'No effect while "Bridge width (mm)" is set: the bridges are measured in millimetres.';
   if (name.startsWith('ms-edge-') && current('ms-synergy') === 0)
     return 'No effect while "Edge-guided mean shift" is off.';
   return '';
@@ -587,7 +603,9 @@ function explainPending() {
         ? 'segment'
         : ['energy', 'anneal', 'post'].includes(spec.group)
           ? spec.group
-          : 'anneal';
+          : spec.group === 'connect'
+            ? 'post'
+            : 'anneal';
     say(n, same ? SAME_PICTURE[kind] : '');
   }
   document.body.dataset.explained = String(Number(document.body.dataset.explained || 0) + 1);
@@ -1016,6 +1034,7 @@ function drawFrame(msg) {
   }
   const pixels = new Uint8ClampedArray(msg.pixels);
   view.getContext('2d').putImageData(new ImageData(pixels, msg.width, msg.height), 0, 0);
+  if ('connect' in msg) showConnect(msg.connect);
   if (firstFrameDue) {
     firstFrameDue = false;
     hideLoading();
@@ -1032,6 +1051,27 @@ function drawFrame(msg) {
   }
   document.body.dataset.frames = String(Number(document.body.dataset.frames || 0) + 1);
   document.body.dataset.lastFrame = String(performance.now());
+}
+// What "Hold together" did to the picture on screen (the frame's `connect`,
+// report.h): islands found, bridges laid, in words under the controls; the
+// Islands view is offered while it is on.
+function showConnect(c) {
+  const n = (k, one, many) => `${k.toLocaleString('en')} ${k === 1 ? one : many}`;
+  let text = '';
+  if (c) {
+    const colour = c.colour === 'black' ? 'black' : 'white';
+    text =
+      c.islands === 0
+        ? `All ${colour} is already one piece: no bridges needed.`
+        : `${n(c.islands, 'island', 'islands')} of ${colour} found and joined by ${n(c.bridges, 'bridge', 'bridges')}, ${n(c.bridgeLength, 'pixel', 'pixels')} long in all.`;
+    if (c.thinPixels > 0)
+      text += ` ${n(c.thinPixels, 'pixel', 'pixels')} of ${colour} narrower than 2 pixels removed (too thin to cut).`;
+  }
+  $('connect-summary').textContent = text;
+  $('islands-view').hidden = !c && state.view !== 'islands';
+  document.body.dataset.connectIslands = c ? String(c.islands) : '';
+  document.body.dataset.connectBridges = c ? String(c.bridges) : '';
+  document.body.dataset.connectPieces = c ? String(c.pieces) : '';
 }
 // FNV-1a over every 4th byte of a frame: tells the page (and its tests)
 // whether a change altered the picture.

@@ -1,5 +1,12 @@
 // Types of the <wholetone-image> element (web/lib/wholetone-image.mjs).
-import type { ParamName, PresetName, Progress, Wholetone, AbstractStage } from './wholetone.mjs';
+import type {
+  ParamName,
+  PresetName,
+  Progress,
+  Wholetone,
+  AbstractStage,
+  ConnectReport,
+} from './wholetone.mjs';
 
 /** The element's `state` attribute. */
 export type WholetoneImageState =
@@ -35,6 +42,8 @@ export interface WholetoneDoneDetail {
   /** Whether this render segmented the photo anew. */
   segmented: boolean;
   warning: string | null;
+  /** What the `connect` attribute did (islands, bridges), or null when it is none. */
+  connect: ConnectReport | null;
 }
 /** `wholetone-done` after an abstraction (mode="abstract"). */
 export interface WholetoneAbstractDoneDetail {

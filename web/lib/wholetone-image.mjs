@@ -36,9 +36,10 @@
 // then the exact one ('wholetone-picture' {detail: {stage, of, exact}} for
 // each; state "abstracting" meanwhile).
 // Events (bubbling, composed): 'wholetone-done' {detail: {width, height,
-// regions, progress, segmented, warning}} after each render (segmented:
-// whether this render segmented the photo anew; warning: the photo's
-// decoding warning, e.g. malformed EXIF that was ignored, or null);
+// regions, progress, segmented, warning, connect}} after each render
+// (segmented: whether this render segmented the photo anew; warning: the
+// photo's decoding warning, e.g. malformed EXIF that was ignored, or null;
+// connect: what the `connect` attribute did, islands and bridges, or null);
 // 'wholetone-error' {detail:
 // {message, error}} when the engine refuses the photo or a parameter - the
 // message is also shown as text inside the element, and the previous picture
@@ -413,6 +414,7 @@ export class WholetoneImage extends Base {
             progress,
             segmented: plan.segment,
             warning: this._warning || null,
+            connect: shown.connect,
           },
         }),
       );

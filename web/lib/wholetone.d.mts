@@ -112,7 +112,27 @@ export interface OptimiseOptions {
   signal?: AbortSignal;
 }
 
-export type View = 'result' | 'segments' | 'mean' | 'original';
+/** 'islands': the result with, under `connect`, the islands before bridging in red and the bridges and frame in blue. */
+export type View = 'result' | 'segments' | 'mean' | 'original' | 'islands';
+
+/** What `connect` (black or white) did to the picture: the report's "connect" object. */
+export interface ConnectReport {
+  colour: 'black' | 'white';
+  frame: number;
+  bridgeWidth: number;
+  /** Pieces of the colour apart from the main one (the frame's, or the largest), before bridging. */
+  islands: number;
+  islandPixels: number;
+  bridges: number;
+  /** Pixels along the bridges' centre lines, in all. */
+  bridgeLength: number;
+  paintedPixels: number;
+  /** Pixels of the colour narrower than 2 pixels, removed. */
+  thinPixels: number;
+  /** Pieces after bridging: 1 (0 when the picture has none of the colour and no frame). */
+  pieces: number;
+  links: { from: number; to: number; length: number }[];
+}
 export type FixValue = 'black' | 'white' | 'free' | 'cycle';
 export type AbstractStyle = 'modal' | 'rdp' | 'fourier' | 'bw' | 'palette';
 
@@ -170,6 +190,8 @@ export interface RenderResult {
   width: number;
   height: number;
   view: View;
+  /** For 'result' and 'islands': what `connect` did, or null when it is none. */
+  connect: ConnectReport | null;
 }
 
 /** A live frame the optimiser pushed (createWholetone's onFrame). */

@@ -390,18 +390,20 @@ export function createWholetone(options = {}) {
     async clearFixes() {
       await call('clearFixes', {});
     },
-    // The current picture as ImageData: 'result' | 'segments' | 'mean' | 'original'.
+    // The current picture as ImageData: 'result' | 'segments' | 'mean' | 'original' | 'islands'.
     async frame(view = 'result') {
       const f = await call('view', { view });
       return new ImageData(new Uint8ClampedArray(f.pixels), f.width, f.height);
     },
     // Draws the current picture into a canvas (HTMLCanvasElement,
     // OffscreenCanvas or a 2D context), resizing it to the photo.
-    // Resolves {width, height, view}.
+    // Resolves {width, height, view, connect}: connect (views 'result' and
+    // 'islands') is what "connect" did - islands, bridges, their length -
+    // or null when it is none.
     async render(canvas, view = 'result') {
       const f = await call('view', { view });
       draw(canvas, f);
-      return { width: f.width, height: f.height, view: f.view };
+      return { width: f.width, height: f.height, view: f.view, connect: f.connect ?? null };
     },
     // The current result as a PNG Blob (post-processing applied).
     async exportPng() {

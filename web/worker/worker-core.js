@@ -66,13 +66,25 @@
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
     }
+    // The views the optimiser redraws as it runs: the result, and the
+    // islands view (connect: the islands before bridging, the bridges).
+    const liveView = (v) => v === 'result' || v === 'islands';
+    // What "connect" did to the picture just rendered (report.h's "connect"
+    // object), or null when connect is none.
+    const connectOf = (v) => (liveView(v) ? JSON.parse(session.connectJson()) : null);
     function sendFrame(id, which) {
       const v = which || view;
       const pixels = session.render(v); // a copy, never a view of wasm memory
       send(
         'frame',
         id,
-        { width: session.workingWidth(), height: session.workingHeight(), view: v, pixels: pixels.buffer },
+        {
+          width: session.workingWidth(),
+          height: session.workingHeight(),
+          view: v,
+          pixels: pixels.buffer,
+          connect: connectOf(v),
+        },
         [pixels.buffer],
       );
     }
@@ -85,17 +97,18 @@
     // The picture with fixed regions in their new colour at once (a fix sets
     // them in the best assignment), before the optimiser carries on.
     function sendFixedFrame() {
-      if (view !== 'result') return;
-      const pixels = session.render('result');
+      if (!liveView(view)) return;
+      const pixels = session.render(view);
       send(
         'frame',
         0,
         {
           width: session.workingWidth(),
           height: session.workingHeight(),
-          view: 'result',
+          view,
           fixed: true,
           pixels: pixels.buffer,
+          connect: connectOf(view),
         },
         [pixels.buffer],
       );
@@ -126,7 +139,7 @@
       if (p.done || t - lastFrame >= Math.max(frameMs, 4 * frameCost)) {
         lastFrame = t;
         sendProgress(p);
-        if (view === 'result') {
+        if (liveView(view)) {
           sendFrame(0);
           frameCost = now() - t;
         }
@@ -196,7 +209,7 @@
         const lanes = session.canSegmentFromLanes() ? laneCount({}) : 1;
         const finish = (r, n) => {
           send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n }));
-          if (view !== 'result') sendFrame(0);
+          if (!liveView(view)) sendFrame(0);
           start(true);
         };
         if (lanes <= 1) {

@@ -1,0 +1,155 @@
+// Papercut and stencil (issue 19 item 1) in the studio, in Debian's Chromium:
+// turning "Hold together" on shows the bridges live (the picture changes,
+// its chosen colour is one 4-connected piece), the summary says how many
+// islands and bridges, the Islands view marks them, and turning it off gives
+// the picture back exactly.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openApp } from './support.mjs';
+
+const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
+const FAST =
+  '/#settings=' +
+  Buffer.from(
+    JSON.stringify({
+      format: 'wholetone-settings',
+      version: 1,
+      values: { cooling: 0.95, patience: 40, restarts: 0 },
+    }),
+  ).toString('base64url');
+
+// The red channel of #view under a name (kept in the page).
+const snap = (page, name) =>
+  page.$eval(
+    '#view',
+    (c, n) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const r = new Uint8Array(d.length / 4);
+      for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
+      (window.wtSnaps ||= {})[n] = r;
+    },
+    name,
+  );
+const differing = (page, a, b) =>
+  page.evaluate(
+    ([a, b]) => {
+      const x = window.wtSnaps[a],
+        y = window.wtSnaps[b];
+      let n = 0;
+      for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
+      return n;
+    },
+    [a, b],
+  );
+// 4-connected components of black (or white) pixels of #view.
+const components = (page, black) =>
+  page.$eval(
+    '#view',
+    (c, black) => {
+      const W = c.width,
+        H = c.height;
+      const d = c.getContext('2d').getImageData(0, 0, W, H).data;
+      const on = new Uint8Array(W * H);
+      for (let i = 0; i < on.length; ++i) on[i] = d[4 * i] < 128 === black ? 1 : 0;
+      const seen = new Uint8Array(W * H);
+      let n = 0;
+      const stack = [];
+      for (let s = 0; s < on.length; ++s) {
+        if (!on[s] || seen[s]) continue;
+        ++n;
+        seen[s] = 1;
+        stack.push(s);
+        while (stack.length) {
+          const p = stack.pop(),
+            x = p % W;
+          for (const q of [x > 0 ? p - 1 : -1, x + 1 < W ? p + 1 : -1, p - W, p + W])
+            if (q >= 0 && q < on.length && on[q] && !seen[q]) {
+              seen[q] = 1;
+              stack.push(q);
+            }
+        }
+      }
+      return n;
+    },
+    black,
+  );
+// Pixels of #view in the islands view's colours: red islands, blue bridges.
+const marked = (page) =>
+  page.$eval('#view', (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let red = 0,
+      blue = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (d[i] === 230 && d[i + 1] === 30 && d[i + 2] === 30) red++;
+      if (d[i] === 20 && d[i + 1] === 110 && d[i + 2] === 240) blue++;
+    }
+    return { red, blue };
+  });
+
+test('connect: toggling Hold together shows bridges live; one piece; the Islands view marks them; off restores the picture', async (t) => {
+  const { page, problems } = await openApp(t, FAST);
+  await waitDone(page);
+  await snap(page, 'before');
+  assert.equal(await page.isHidden('#islands-view'), true, 'no Islands view while connect is none');
+  const before = await components(page, true);
+  assert.ok(before > 1, `the sample falls apart in black: ${before} pieces`);
+
+  await page.selectOption('#p-connect', 'black');
+  await page.waitForFunction(() => document.body.dataset.connectPieces === '1', null, { timeout: 20000 });
+  await waitDone(page);
+  await snap(page, 'black');
+  assert.ok((await differing(page, 'before', 'black')) > 0, 'the bridges show');
+  assert.equal(await components(page, true), 1, 'black is one piece on screen');
+  const islands = Number(await page.getAttribute('body', 'data-connect-islands'));
+  const bridges = Number(await page.getAttribute('body', 'data-connect-bridges'));
+  assert.ok(islands > 0 && bridges === islands, `${islands} islands, ${bridges} bridges`);
+  assert.match(
+    await page.textContent('#connect-summary'),
+    /^\d[\d,]* islands? of black found and joined by \d[\d,]* bridges?, \d[\d,]* pixels? long in all\./,
+  );
+
+  await page.check('input[name=view][value=islands]');
+  await page.waitForFunction(
+    () => {
+      const c = document.getElementById('view');
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      for (let i = 0; i < d.length; i += 4)
+        if (d[i] === 20 && d[i + 1] === 110 && d[i + 2] === 240) return true;
+      return false;
+    },
+    null,
+    { timeout: 10000 },
+  );
+  const m = await marked(page);
+  assert.ok(m.red > 0 && m.blue > 0, `islands ${m.red} px red, bridges ${m.blue} px blue`);
+  await page.check('input[name=view][value=result]');
+
+  await page.selectOption('#p-connect', 'white');
+  await page.waitForFunction(
+    () => /of white/.test(document.getElementById('connect-summary').textContent),
+    null,
+    {
+      timeout: 20000,
+    },
+  );
+  await waitDone(page);
+  await page.waitForFunction(() => document.body.dataset.connectPieces === '1');
+  assert.equal(await components(page, false), 1, 'white is one piece on screen');
+
+  await page.selectOption('#p-connect', 'none');
+  await page.waitForFunction(() => document.getElementById('connect-summary').textContent === '', null, {
+    timeout: 20000,
+  });
+  await waitDone(page);
+  await snap(page, 'off');
+  assert.equal(await differing(page, 'before', 'off'), 0, 'off: the picture as before');
+  // A frame without Hold together says why it does nothing.
+  await page.fill('#p-frame-number', '5');
+  await page.press('#p-frame-number', 'Enter');
+  await page.waitForFunction(() =>
+    /No effect while "Hold together" is none/.test(
+      document.querySelector('[data-param="frame"] .why').textContent,
+    ),
+  );
+  assert.deepEqual(problems, []);
+});
