@@ -212,7 +212,8 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     if (border) heap.push({0, uint32_t(i)});
   }
   while (!heap.empty()) {
-    const auto [d, p] = heap.top();
+    const uint64_t d = heap.top().first;
+    const uint32_t p = heap.top().second;
     heap.pop();
     if (d > dist[p]) continue;
     const int x = int(p % uint32_t(W)), y = int(p / uint32_t(W));
