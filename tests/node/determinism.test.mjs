@@ -55,6 +55,28 @@ export const cases = [
     ],
     files: ['.png', '.svg'],
   },
+  ...['black', 'white'].map((colour) => ({
+    name: `threshold --connect ${colour} (frame, bridges; PNG, SVG, report)`,
+    args: (p, out) => [
+      'threshold',
+      p,
+      '--connect',
+      colour,
+      '--frame',
+      '2',
+      '--edge-lines',
+      '0.3',
+      '-o',
+      out + '.png',
+      '--svg',
+      out + '.svg',
+      '--report',
+      out + '.json',
+    ],
+    files: ['.png', '.svg'],
+    compare: (a, b) => assert.deepEqual(JSON.parse(b).connect, JSON.parse(a).connect),
+    extra: ['.json'],
+  })),
   {
     name: 'trace (Selinger tracer: SVG, PNG from the vector at 2x, PBM)',
     args: (p, out) => [
