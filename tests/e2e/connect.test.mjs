@@ -153,3 +153,78 @@ test('connect: toggling Hold together shows bridges live; one piece; the Islands
   );
   assert.deepEqual(problems, []);
 });
+
+test('connect: the element takes connect/frame attributes and reports islands and bridges; the API renders the islands view', async (t) => {
+  const { page, problems } = await openApp(t, '/embed-example.html');
+  await page.waitForSelector('#cat[state="done"]', { timeout: 30000 });
+  const detail = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const el = document.getElementById('cat');
+        const on = (e) => {
+          el.removeEventListener('wholetone-done', on);
+          el.removeEventListener('wholetone-error', on);
+          resolve({ type: e.type, connect: e.detail.connect, message: e.detail.message });
+        };
+        el.addEventListener('wholetone-done', on);
+        el.addEventListener('wholetone-error', on);
+        el.setAttribute('connect', 'black');
+        el.setAttribute('frame', '4');
+      }),
+  );
+  assert.equal(detail.type, 'wholetone-done', detail.message);
+  assert.equal(detail.connect.colour, 'black');
+  assert.equal(detail.connect.frame, 4);
+  assert.equal(detail.connect.pieces, 1);
+  assert.ok(detail.connect.islands > 0 && detail.connect.bridges === detail.connect.islands);
+  assert.ok(detail.connect.bridgeLength > 0);
+  // The element's canvas: black with the frame is one 4-connected piece.
+  const pieces = await page.$eval('#cat canvas', (c) => {
+    const W = c.width,
+      H = c.height;
+    const d = c.getContext('2d').getImageData(0, 0, W, H).data;
+    const seen = new Uint8Array(W * H);
+    const dark = (p) => d[4 * p] < 128;
+    let n = 0;
+    for (let s = 0; s < W * H; ++s) {
+      if (!dark(s) || seen[s]) continue;
+      ++n;
+      seen[s] = 1;
+      const stack = [s];
+      while (stack.length) {
+        const p = stack.pop(),
+          x = p % W;
+        for (const q of [x > 0 ? p - 1 : -1, x + 1 < W ? p + 1 : -1, p - W, p + W])
+          if (q >= 0 && q < W * H && dark(q) && !seen[q]) {
+            seen[q] = 1;
+            stack.push(q);
+          }
+      }
+    }
+    return n;
+  });
+  assert.equal(pieces, 1);
+  // The API: render() resolves the connect report, the 'islands' view marks islands.
+  const api = await page.evaluate(async () => {
+    const { createWholetone } = await import('/lib/wholetone.mjs');
+    const wt = createWholetone();
+    await wt.ready;
+    await wt.load('/samples/chelsea.png');
+    await wt.setParams({ connect: 'white', restarts: 0 });
+    await wt.segment();
+    await wt.optimise();
+    const canvas = document.createElement('canvas');
+    const shown = await wt.render(canvas, 'islands');
+    const d = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height).data;
+    let blue = 0;
+    for (let i = 0; i < d.length; i += 4) blue += d[i] === 20 && d[i + 1] === 110 && d[i + 2] === 240;
+    const none = await wt.setParams({ connect: 'none' }).then(() => wt.render(canvas));
+    wt.terminate();
+    return { connect: shown.connect, blue, off: none.connect };
+  });
+  assert.equal(api.connect.colour, 'white');
+  assert.equal(api.connect.pieces, 1);
+  assert.ok(api.blue > 0, 'bridges drawn in blue');
+  assert.equal(api.off, null);
+  assert.deepEqual(problems, []);
+});
