@@ -162,10 +162,12 @@ Status runThreshold(const Args& a) {
         e.total, e.col, e.area, e.alike, e.opp, e.group, static_cast<long long>(pr.steps),
         annealMs);
     if (pic.connect.colour != ConnectColour::None)
-      std::printf("connect %s: %d islands, %zu bridges, %lld pixels long, %d piece(s)\n",
-                  connectColourName(pic.connect.colour), pic.connect.islands,
-                  pic.connect.bridges.size(), static_cast<long long>(pic.connect.bridgeLength),
-                  pic.connect.pieces);
+      std::printf(
+          "connect %s: %d islands, %zu bridges, %lld pixels long, %zu regions flipped, %d "
+          "piece(s)\n",
+          connectColourName(pic.connect.colour), pic.connect.islands, pic.connect.bridges.size(),
+          static_cast<long long>(pic.connect.bridgeLength), pic.connect.regionFlips.size(),
+          pic.connect.pieces);
   }
   return Status::ok();
 }

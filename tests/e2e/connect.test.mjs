@@ -102,10 +102,10 @@ test('connect: toggling Hold together shows bridges live; one piece; the Islands
   assert.equal(await components(page, true), 1, 'black is one piece on screen');
   const islands = Number(await page.getAttribute('body', 'data-connect-islands'));
   const bridges = Number(await page.getAttribute('body', 'data-connect-bridges'));
-  assert.ok(islands > 0 && bridges === islands, `${islands} islands, ${bridges} bridges`);
+  assert.ok(islands > 0 && bridges > 0 && bridges <= islands, `${islands} islands, ${bridges} bridges`);
   assert.match(
     await page.textContent('#connect-summary'),
-    /^\d[\d,]* islands? of black found and joined by \d[\d,]* bridges?, \d[\d,]* pixels? long in all\./,
+    /^\d[\d,]* islands? of black found and joined by \d[\d,]* bridges?, \d[\d,]* pixels? long in all(, and \d[\d,]* small regions? turned black)?\./,
   );
 
   await page.check('input[name=view][value=islands]');
@@ -176,7 +176,8 @@ test('connect: the element takes connect/frame attributes and reports islands an
   assert.equal(detail.connect.colour, 'black');
   assert.equal(detail.connect.frame, 4);
   assert.equal(detail.connect.pieces, 1);
-  assert.ok(detail.connect.islands > 0 && detail.connect.bridges === detail.connect.islands);
+  assert.ok(detail.connect.islands > 0 && detail.connect.bridges > 0);
+  assert.ok(detail.connect.bridges + detail.connect.regionFlips <= detail.connect.islands);
   assert.ok(detail.connect.bridgeLength > 0);
   // The element's canvas: black with the frame is one 4-connected piece.
   const pieces = await page.$eval('#cat canvas', (c) => {

@@ -1063,7 +1063,10 @@ function showConnect(c) {
     text =
       c.islands === 0
         ? `All ${colour} is already one piece: no bridges needed.`
-        : `${n(c.islands, 'island', 'islands')} of ${colour} found and joined by ${n(c.bridges, 'bridge', 'bridges')}, ${n(c.bridgeLength, 'pixel', 'pixels')} long in all.`;
+        : `${n(c.islands, 'island', 'islands')} of ${colour} found and joined by ${n(c.bridges, 'bridge', 'bridges')}, ${n(c.bridgeLength, 'pixel', 'pixels')} long in all` +
+          (c.regionFlips > 0
+            ? `, and ${n(c.regionFlips, 'small region', 'small regions')} turned ${colour}.`
+            : '.');
     if (c.thinPixels > 0)
       text += ` ${n(c.thinPixels, 'pixel', 'pixels')} of ${colour} narrower than 2 pixels removed (too thin to cut).`;
   }

@@ -127,11 +127,15 @@ export interface ConnectReport {
   /** Pixels along the bridges' centre lines, in all. */
   bridgeLength: number;
   paintedPixels: number;
+  /** Regions of the other colour turned to the colour whole, where that was cheaper than a strip. */
+  regionFlips: number;
+  flippedPixels: number;
   /** Pixels of the colour narrower than 2 pixels, removed. */
   thinPixels: number;
   /** Pieces after bridging: 1 (0 when the picture has none of the colour and no frame). */
   pieces: number;
   links: { from: number; to: number; length: number }[];
+  flips: { region: number; from: number; to: number }[];
 }
 export type FixValue = 'black' | 'white' | 'free' | 'cycle';
 export type AbstractStyle = 'modal' | 'rdp' | 'fourier' | 'bw' | 'palette';

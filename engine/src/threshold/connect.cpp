@@ -128,7 +128,7 @@ int countComponents(const Bitmap& bm, bool black, int frame) {
 }
 
 Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
-                                    const ConnectOptions& opt) {
+                                    const ConnectOptions& opt, const LabelImage* regions) {
   ConnectResult r;
   r.colour = opt.colour;
   r.frame = opt.frame;
@@ -139,6 +139,8 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
   if (W <= 0 || H <= 0 || bm.bits.size() != n)
     return invalidArgument("connect: no bitmap to connect");
   if (tone.size() != n) return invalidArgument("connect: the tone map does not match the bitmap");
+  if (regions && (regions->width != W || regions->height != H || regions->labels.size() != n))
+    return invalidArgument("connect: the label image does not match the bitmap");
   if (opt.bridgeWidth < 1 || opt.bridgeWidth >= std::min(W, H) || opt.frame < 0 ||
       2 * opt.frame >= std::min(W, H))
     return invalidArgument("connect: bridge or frame width out of range for the picture");
@@ -196,6 +198,9 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     return r;
   }
 
+  auto stepCost = [&](size_t q) {
+    return uint64_t(kStepBase + std::lround(kStepTone * std::fabs(tone[q] - target)));
+  };
   // (4) Multi-source Dijkstra over the other colour.
   std::vector<uint64_t> dist(n, kUnreached);
   std::vector<uint8_t> from(n, 0);  // 1 left, 2 right, 3 up, 4 down: where the path came from
@@ -219,8 +224,7 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     const int x = int(p % uint32_t(W)), y = int(p / uint32_t(W));
     auto relax = [&](size_t q, uint8_t dir) {
       if (bm.bits[q] == bit) return;
-      const uint64_t nd =
-          d + uint64_t(kStepBase + std::lround(kStepTone * std::fabs(tone[q] - target)));
+      const uint64_t nd = d + stepCost(q);
       if (nd < dist[q]) {
         dist[q] = nd;
         comp[q] = comp[p];
@@ -239,6 +243,7 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     uint64_t cost;
     int32_t a, b;
     uint32_t p, q;
+    int32_t region = -1;  // >= 0: a region flip joining a and b (and its other components)
   };
   std::unordered_map<uint64_t, size_t> best;
   std::vector<Cand> cands;
@@ -263,10 +268,47 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
       if (x + 1 < W) consider(i, i + 1);
       if (y + 1 < H) consider(i, i + size_t(W));
     }
+  // Region flips (a repair on the region graph): a region of the other
+  // colour that touches two or more components joins them all when it
+  // turns to the colour. It competes with the strips at the cost of
+  // painting it, its pixels' step costs divided by the bridge width (a strip
+  // paints about width pixels per pixel of its centre line).
+  std::vector<std::pair<int32_t, int32_t>> touch;  // (region, component), then unique
+  std::vector<size_t> touchStart;                  // per region candidate: its range in touch
+  if (regions) {
+    for (size_t i = 0; i < n; ++i) {
+      if (bm.bits[i] == bit) continue;
+      const int x = int(i % size_t(W)), y = int(i / size_t(W));
+      const int32_t r0 = regions->labels[i];
+      auto near = [&](size_t q) {
+        if (bm.bits[q] == bit) touch.push_back({r0, comp[q]});
+      };
+      if (x > 0) near(i - 1);
+      if (x + 1 < W) near(i + 1);
+      if (y > 0) near(i - size_t(W));
+      if (y + 1 < H) near(i + size_t(W));
+    }
+    std::sort(touch.begin(), touch.end());
+    touch.erase(std::unique(touch.begin(), touch.end()), touch.end());
+    std::vector<uint64_t> paint(size_t(regions->numRegions), 0);
+    for (size_t i = 0; i < n; ++i)
+      if (bm.bits[i] != bit) paint[size_t(regions->labels[i])] += stepCost(i);
+    for (size_t k = 0; k < touch.size();) {
+      size_t e = k;
+      while (e < touch.size() && touch[e].first == touch[k].first) ++e;
+      if (e - k >= 2) {
+        const uint64_t cost = paint[size_t(touch[k].first)] / uint64_t(opt.bridgeWidth);
+        cands.push_back({cost, touch[k].second, touch[k + 1].second, 0, 0, touch[k].first});
+        touchStart.push_back(k);
+      }
+      k = e;
+    }
+  }
   std::sort(cands.begin(), cands.end(), [](const Cand& u, const Cand& v) {
     if (u.cost != v.cost) return u.cost < v.cost;
     if (u.a != v.a) return u.a < v.a;
-    return u.b < v.b;
+    if (u.b != v.b) return u.b < v.b;
+    return u.region < v.region;
   });
   std::vector<int32_t> parent(static_cast<size_t>(K));
   for (int k = 0; k < K; ++k) parent[size_t(k)] = k;
@@ -291,10 +333,32 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     }
     return len;
   };
-  for (const Cand& c : cands) {
-    const int32_t ra = root(c.a), rb = root(c.b);
-    if (ra == rb) continue;
+  int joined = 0;  // unions made
+  std::vector<int32_t> flips;
+  auto unite = [&](int32_t a, int32_t b) {
+    const int32_t ra = root(a), rb = root(b);
+    if (ra == rb) return false;
     parent[size_t(std::max(ra, rb))] = std::min(ra, rb);
+    ++joined;
+    return true;
+  };
+  for (const Cand& c : cands) {
+    if (root(c.a) == root(c.b)) continue;
+    if (c.region >= 0) {  // every component the region touches
+      auto it = std::lower_bound(touch.begin(), touch.end(), std::make_pair(c.region, int32_t(-1)));
+      for (auto jt = it + 1; jt != touch.end() && jt->first == c.region; ++jt)
+        unite(it->second, jt->second);
+      flips.push_back(c.region);
+      ConnectBridge br;
+      br.from = c.a;
+      br.to = c.b;
+      br.cost = int64_t(c.cost);
+      br.region = c.region;
+      r.regionFlips.push_back(br);
+      if (joined == K - 1) break;
+      continue;
+    }
+    unite(c.a, c.b);
     ConnectBridge br;
     br.from = c.a;
     br.to = c.b;
@@ -302,8 +366,9 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
     br.length = trace(c.p) + trace(c.q);
     r.bridgeLength += br.length;
     r.bridges.push_back(br);
-    if (int(r.bridges.size()) == K - 1) break;
+    if (joined == K - 1) break;
   }
+  (void)touchStart;
 
   // (6) Paint the bridges with a square brush.
   const int lo = (opt.bridgeWidth - 1) / 2, hi = opt.bridgeWidth - 1 - lo;
@@ -317,6 +382,18 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
           r.marks[i] = 2;
           ++r.paintedPixels;
         }
+      }
+  }
+  // The flipped regions, whole.
+  if (regions && !flips.empty()) {
+    std::vector<uint8_t> flip(size_t(regions->numRegions), 0);
+    for (int32_t f : flips) flip[size_t(f)] = 1;
+    for (size_t i = 0; i < n; ++i)
+      if (flip[size_t(regions->labels[i])] && bm.bits[i] != bit) {
+        bm.bits[i] = bit;
+        r.marks[i] = 2;
+        ++r.paintedPixels;
+        ++r.flippedPixels;
       }
   }
   r.pieces = int(label(bm, bit).sizes.size());

@@ -56,7 +56,7 @@ Result<Picture> postProcess(const LabelImage& labels, const RegionGraph& g,
     std::vector<float> tone(labels.size());
     for (size_t i = 0; i < labels.size(); ++i)
       tone[i] = std::min(1.f, std::max(0.f, g.lab[size_t(labels.labels[i])].L / 100.f));
-    auto joined = connectBitmap(out.bitmap, tone, connect.value());
+    auto joined = connectBitmap(out.bitmap, tone, connect.value(), &labels);
     if (!joined) return joined.status();
     out.connect = joined.take();
   }

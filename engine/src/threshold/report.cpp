@@ -18,6 +18,8 @@ void writeConnectJson(JsonWriter& w, const ConnectResult& c) {
   w.key("bridgeWidth").value(c.bridgeWidth).key("islands").value(c.islands);
   w.key("islandPixels").value(c.islandPixels).key("bridges").value(int64_t(c.bridges.size()));
   w.key("bridgeLength").value(c.bridgeLength).key("paintedPixels").value(c.paintedPixels);
+  w.key("regionFlips").value(int64_t(c.regionFlips.size()));
+  w.key("flippedPixels").value(c.flippedPixels);
   w.key("thinPixels").value(c.thinPixels).key("pieces").value(c.pieces);
   w.key("links").beginArray();
   for (const ConnectBridge& b : c.bridges)
@@ -28,6 +30,17 @@ void writeConnectJson(JsonWriter& w, const ConnectResult& c) {
         .value(b.to)
         .key("length")
         .value(b.length)
+        .endObject();
+  w.endArray();
+  w.key("flips").beginArray();
+  for (const ConnectBridge& b : c.regionFlips)
+    w.beginObject()
+        .key("region")
+        .value(b.region)
+        .key("from")
+        .value(b.from)
+        .key("to")
+        .value(b.to)
         .endObject();
   w.endArray();
   w.endObject();

@@ -102,6 +102,55 @@ TEST_CASE("connect prefers paths through pixels close to its colour", "[connect]
   CHECK(b.bits[size_t(15) * 40 + 20] == 0);  // not the bright straight line
 }
 
+TEST_CASE("connect flips a small region whole where that is cheaper than a strip", "[connect]") {
+  // Two black blocks apart by a white column 3 pixels wide; the column's
+  // rows 4-5 are one small dark region (6 pixels), the rest bright.
+  const int W = 23, H = 10;
+  Bitmap b = blank(W, H);
+  box(b, 0, 0, 10, H);
+  box(b, 13, 0, W, H);
+  std::vector<int32_t> ids(size_t(W * H), 0);
+  std::vector<float> tone(b.size(), 1.f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = size_t(y * W + x);
+      if (x < 10)
+        ids[i] = 0;
+      else if (x >= 13)
+        ids[i] = 1;
+      else if (y == 4 || y == 5)
+        ids[i] = 2, tone[i] = 0.f;
+      else
+        ids[i] = 3;
+    }
+  const LabelImage labels = labelImage(W, H, ids);
+  auto r = connectBitmap(b, tone, opts(ConnectColour::Black, 0, 3), &labels);
+  REQUIRE(r.isOk());
+  CHECK(r.value().islands == 1);
+  REQUIRE(r.value().regionFlips.size() == 1);
+  CHECK(r.value().regionFlips[0].region == 2);
+  CHECK(r.value().bridges.empty());
+  CHECK(r.value().flippedPixels == 6);
+  CHECK(r.value().pieces == 1);
+  for (int x = 10; x < 13; ++x) {
+    CHECK(b.bits[size_t(4 * W + x)] == 1);
+    CHECK(b.bits[size_t(2 * W + x)] == 0);
+  }
+  // The whole column one region: a strip is cheaper than painting it.
+  for (int y = 0; y < H; ++y)
+    for (int x = 10; x < 13; ++x) ids[size_t(y * W + x)] = 2;
+  const LabelImage column = labelImage(W, H, ids);
+  Bitmap b2 = blank(W, H);
+  box(b2, 0, 0, 10, H);
+  box(b2, 13, 0, W, H);
+  std::vector<float> bright(b2.size(), 1.f);
+  auto r2 = connectBitmap(b2, bright, opts(ConnectColour::Black, 0, 3), &column);
+  REQUIRE(r2.isOk());
+  CHECK(r2.value().regionFlips.empty());
+  CHECK(r2.value().bridges.size() == 1);
+  CHECK(r2.value().pieces == 1);
+}
+
 TEST_CASE("connect white with a frame; frame and widths", "[connect]") {
   Bitmap b = blank(50, 50);
   box(b, 0, 0, 50, 50);       // all black

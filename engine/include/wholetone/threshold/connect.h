@@ -21,10 +21,15 @@
 // paths through parts of the photo that are already close to its colour,
 // i.e. the least visible change; (4) every 4-adjacent pixel pair whose
 // nearest components differ is a candidate link between those components,
-// costing the sum of the two geodesic distances; Kruskal's minimum spanning
-// tree over the candidates (cheapest first, ties by component ids then
-// pixel index) picks K-1 links (the Voronoi-dual MST, a 2-approximation of
-// the cheapest Steiner tree of bridges); (5) each link's path is traced back
+// costing the sum of the two geodesic distances; with the label image,
+// also every region of the other colour that touches two or more
+// components is a candidate (a repair on the region graph: flipping that
+// region whole joins them all), costing its pixels' step costs divided by
+// the bridge width (a strip paints about that many pixels per centre-line
+// pixel); Kruskal's minimum spanning tree over the candidates (cheapest
+// first, ties by component ids) picks links until all K components are one
+// (the Voronoi-dual MST, a 2-approximation of the cheapest Steiner tree of
+// bridges); (5) flipped regions are painted whole, each strip's path is traced back
 // to both components and painted with a square brush of "bridge-width"
 // pixels ("bridge-mm" millimetres at the print size when "physical-width"
 // is set). Painting only adds the chosen colour, so it never splits it, and
@@ -50,6 +55,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wholetone/core/image.h"
 #include "wholetone/core/params.h"
 #include "wholetone/core/status.h"
 #include "wholetone/vector/trace.h"
@@ -75,25 +81,30 @@ struct ConnectBridge {
   int from = 0, to = 0;  // component ids joined (raster order of first pixel)
   int length = 0;        // pixels of the other colour along the centre line
   int64_t cost = 0;      // the geodesic cost that chose it
+  int region = -1;       // a region flip: the region turned to the colour
 };
 
 struct ConnectResult {
   ConnectColour colour = ConnectColour::None;
   int frame = 0, bridgeWidth = 0;
-  int islands = 0;                     // components apart from the main piece, before bridging
-  int64_t islandPixels = 0;            // their pixels
-  std::vector<ConnectBridge> bridges;  // in the order they were chosen (cheapest first)
-  int64_t bridgeLength = 0;            // sum of the bridges' lengths (pixels)
-  int64_t paintedPixels = 0;           // pixels turned to the chosen colour by bridges and frame
-  int64_t thinPixels = 0;              // pixels of the colour dropped as narrower than 2 pixels
-  int pieces = 0;                      // components after bridging: 1 (0 when nothing to hold)
+  int islands = 0;                         // components apart from the main piece, before bridging
+  int64_t islandPixels = 0;                // their pixels
+  std::vector<ConnectBridge> bridges;      // strips, in the order they were chosen (cheapest first)
+  std::vector<ConnectBridge> regionFlips;  // regions turned to the colour whole (with labels)
+  int64_t flippedPixels = 0;               // their pixels that changed
+  int64_t bridgeLength = 0;                // sum of the bridges' lengths (pixels)
+  int64_t paintedPixels = 0;  // pixels turned to the chosen colour by bridges and frame
+  int64_t thinPixels = 0;     // pixels of the colour dropped as narrower than 2 pixels
+  int pieces = 0;             // components after bridging: 1 (0 when nothing to hold)
   // Per pixel: 0 untouched, 1 island (before bridging), 2 bridge or frame.
   std::vector<uint8_t> marks;
 };
 
-// Connects `bm` in place. `tone` is W*H lightness values in [0, 1].
+// Connects `bm` in place. `tone` is W*H lightness values in [0, 1];
+// `regions` (optional, the bitmap's label image) adds the region flips.
 Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
-                                    const ConnectOptions& options);
+                                    const ConnectOptions& options,
+                                    const LabelImage* regions = nullptr);
 
 // 4-connected components of the pixels whose bit equals `black` (1 black,
 // 0 white), the pixels within `frame` of the border counted as that colour.

@@ -9,8 +9,9 @@
 //   "visits","runs","phase","done","fixes":[{"x","y","value"}],
 //   "featureFixes":[{"feature","value","regions"}]}, with "connect" black
 //   or white also "connect":{"colour","frame","bridgeWidth","islands",
-//   "islandPixels","bridges","bridgeLength","paintedPixels","thinPixels","pieces",
-//   "links":[{"from","to","length"}]} (connect.h; pixels of the optimised
+//   "islandPixels","bridges","bridgeLength","paintedPixels","regionFlips","flippedPixels",
+//   "thinPixels","pieces","links":[{"from","to","length"}],
+//   "flips":[{"region","from","to"}]} (connect.h; pixels of the optimised
 //   picture), and, when given, "timings":{stage: ms}. Without the assignment (options) it is the
 //   CLI's --json summary, which adds the annealer's rates.
 // regionGraphJson: {"format":"wholetone-graph/1","width","height",
