@@ -192,6 +192,44 @@ const imageCases = [
   ['trace of a directory', ['trace', bad('a-directory.png'), '-o', out('d.svg')], /is a directory/],
   ['abstract of an empty file', ['abstract', bad('empty.png'), '-o', out('e.png')], /empty file/],
   ['segment of a header that lies', ['segment', bad('huge-header.png')], /above the limit/],
+  // Papercut and stencil (issue 19): a frame needs connect; widths must fit the picture; a
+  // 1x1 picture is one piece (or none).
+  [
+    'threshold --frame with --connect none',
+    ['threshold', small, '--frame', '3', '-o', out('c.png')],
+    /frame: a frame is part of the piece that holds together; it needs --connect black or white/,
+  ],
+  [
+    'threshold --connect with a bridge wider than the picture',
+    ['threshold', small, '--connect', 'black', '--bridge-width', '60', '-o', out('c.png')],
+    /bridge-width: 60 pixels is not narrower than the 64x43 picture/,
+  ],
+  [
+    'threshold --connect with bridge-mm wider than the picture at its print size',
+    [
+      'threshold',
+      small,
+      '--connect',
+      'white',
+      '--physical-width',
+      '10',
+      '--bridge-mm',
+      '8',
+      '-o',
+      out('c.png'),
+    ],
+    /bridge-mm: 8 mm is 51 pixels at 10 mm wide, not narrower than the 64x43 picture/,
+  ],
+  [
+    'threshold --connect with a frame that leaves nothing',
+    ['threshold', small, '--connect', 'black', '--frame', '30', '-o', out('c.png')],
+    /frame: 30 pixels a side leaves nothing of the 64x43 picture/,
+  ],
+  [
+    'threshold --connect black on a 1x1 picture',
+    ['threshold', bad('one-by-one.png'), '--connect', 'black', '-o', out('c1.png')],
+    /bridge-width: 3 pixels is not narrower than the 1x1 picture/,
+  ],
 ];
 
 // Arguments: every command, values of every bad kind.
