@@ -108,6 +108,36 @@ test('connect: toggling Hold together shows bridges live; one piece; the Islands
     /^\d[\d,]* islands? of black found and joined by \d[\d,]* bridges?, \d[\d,]* pixels? long in all(, and \d[\d,]* small regions? turned black)?\./,
   );
 
+  // Bridges in millimetres: no effect without a print width, then the
+  // print width sets them (wider bridges, redrawn at once).
+  await page.fill('#p-bridge-mm-number', '4');
+  await page.press('#p-bridge-mm-number', 'Enter');
+  await page.waitForFunction(() =>
+    /No effect while "Width \(mm\)"/.test(
+      document.querySelector('[data-param="bridge-mm"] .why').textContent,
+    ),
+  );
+  await page.evaluate(() => (document.getElementById('trace-controls').open = true));
+  const painted = await page.getAttribute('body', 'data-connect-bridges');
+  await page.fill('[data-param="physical-width"] input[type=number]', '40');
+  await page.press('[data-param="physical-width"] input[type=number]', 'Enter');
+  await page.waitForFunction(
+    (before) => document.body.dataset.connectBridges !== before || document.body.dataset.connectWidth !== '3',
+    painted,
+    { timeout: 20000 },
+  );
+  assert.notEqual(
+    await page.getAttribute('body', 'data-connect-width'),
+    '3',
+    'the bridges are measured in mm',
+  );
+  await page.fill('[data-param="physical-width"] input[type=number]', '0');
+  await page.press('[data-param="physical-width"] input[type=number]', 'Enter');
+  await page.fill('#p-bridge-mm-number', '0');
+  await page.press('#p-bridge-mm-number', 'Enter');
+  await page.waitForFunction(() => document.body.dataset.connectWidth === '3', null, { timeout: 20000 });
+  await waitDone(page);
+
   await page.check('input[name=view][value=islands]');
   await page.waitForFunction(
     () => {

@@ -537,6 +537,7 @@ function say(name, text) {
 // Why a change cannot alter the picture right now; '' when it can.
 function cannotShow(spec) {
   const name = spec.name;
+  if (name === 'physical-width' && connectOn() && current('bridge-mm') > 0) return ''; // sets the bridges' width
   if (spec.apply === 'export')
     return 'Changes only the downloads (the SVG and the full-size PNG); the picture on screen stays as it is.';
   if (spec.apply === 'load') return 'Applies to the next photo you open.';
@@ -1075,6 +1076,7 @@ function showConnect(c) {
   document.body.dataset.connectIslands = c ? String(c.islands) : '';
   document.body.dataset.connectBridges = c ? String(c.bridges) : '';
   document.body.dataset.connectPieces = c ? String(c.pieces) : '';
+  document.body.dataset.connectWidth = c ? String(c.bridgeWidth) : '';
 }
 // FNV-1a over every 4th byte of a frame: tells the page (and its tests)
 // whether a change altered the picture.

@@ -41,8 +41,13 @@
     // setParams with a live, restart or picture one, the optimiser runs again
     // (a reheat, a fresh run, or just the new picture in the next frame).
     const applyOf = new Map(Module.paramSpecs().params.map((p) => [p.name, p.apply]));
-    const rerunsOptimiser = (values) =>
-      Object.keys(values).some((name) => ['live', 'restart', 'picture'].includes(applyOf.get(name)));
+    // The print width is a download option, except that it sets the bridges'
+    // width in pixels while "Bridge width (mm)" is on (connect.h): then it
+    // redraws the picture too.
+    const redraws = (name) =>
+      ['live', 'restart', 'picture'].includes(applyOf.get(name)) ||
+      (name === 'physical-width' && session.getParam('connect') !== 0 && session.getParam('bridge-mm') > 0);
+    const rerunsOptimiser = (values) => Object.keys(values).some(redraws);
     let running = false;
     let loopQueued = false;
     let budget = 200; // region visits per slice, adapted
