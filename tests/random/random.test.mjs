@@ -180,10 +180,13 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     await page.setInputFiles('#file', { name, mimeType: good ? 'image/png' : 'image/jpeg', buffer: bytes });
     return `upload ${name}`;
   };
-  // One of the enabled choices of a radio group (the views are disabled in
-  // the abstraction mode).
+  // One of the enabled, shown choices of a radio group (the views are
+  // disabled in the abstraction mode; the Islands view shows only while
+  // "Hold together" is on).
   const clickRadio = async (name) => {
-    const values = await page.$$eval(`input[name=${name}]:not(:disabled)`, (els) => els.map((e) => e.value));
+    const values = await page.$$eval(`input[name=${name}]:not(:disabled)`, (els) =>
+      els.filter((e) => e.getClientRects().length > 0).map((e) => e.value),
+    );
     if (!values.length) return `no ${name} enabled`;
     const v = r.pick(values);
     await page.click(`input[name=${name}][value=${v}]`);
