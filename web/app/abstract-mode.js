@@ -349,7 +349,7 @@ export function initAbstractMode(app) {
     document.title = title;
     $('tagline').textContent = tagline;
     for (const r of document.querySelectorAll('input[name=view]')) {
-      r.disabled = abstract && (r.value === 'segments' || r.value === 'mean');
+      r.disabled = abstract && (r.value === 'segments' || r.value === 'mean' || r.value === 'islands');
       if (r.disabled && r.checked) {
         const res = document.querySelector('input[name=view][value=result]');
         res.checked = true;
