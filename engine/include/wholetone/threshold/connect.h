@@ -37,9 +37,10 @@
 // reported as `pieces`). Deterministic: integer costs, fixed tie-breaks.
 //
 // Complexity: O(W*H log(W*H)) time for the Dijkstra, O(W*H) for the
-// labelling and painting (times bridge-width^2 on bridge pixels), about 21
-// bytes per pixel of memory. Nothing runs and the bitmap is untouched when
-// "connect" is none.
+// labelling, painting and the region flips (plus sorting the pixels that
+// touch a component), times bridge-width^2 on bridge pixels. Memory: about
+// 20 bytes per pixel plus the Dijkstra's queue (16 bytes per queued pixel).
+// Nothing runs and the bitmap is untouched when "connect" is none.
 //
 // Failure contract: a bridge or frame width at least the picture's shorter
 // side, or a tone map of the wrong size give InvalidArgument with one line
