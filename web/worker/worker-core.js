@@ -41,8 +41,13 @@
     // setParams with a live, restart or picture one, the optimiser runs again
     // (a reheat, a fresh run, or just the new picture in the next frame).
     const applyOf = new Map(Module.paramSpecs().params.map((p) => [p.name, p.apply]));
-    const rerunsOptimiser = (values) =>
-      Object.keys(values).some((name) => ['live', 'restart', 'picture'].includes(applyOf.get(name)));
+    // The print width is a download option, except that it sets the bridges'
+    // width in pixels while "Bridge width (mm)" is on (connect.h): then it
+    // redraws the picture too.
+    const redraws = (name) =>
+      ['live', 'restart', 'picture'].includes(applyOf.get(name)) ||
+      (name === 'physical-width' && session.getParam('connect') !== 0 && session.getParam('bridge-mm') > 0);
+    const rerunsOptimiser = (values) => Object.keys(values).some(redraws);
     let running = false;
     let loopQueued = false;
     let budget = 200; // region visits per slice, adapted
@@ -66,13 +71,25 @@
     function send(type, id, fields, transfer) {
       post(Object.assign({ v: Protocol.VERSION, id, type }, fields || {}), transfer || []);
     }
+    // The views the optimiser redraws as it runs: the result, and the
+    // islands view (connect: the islands before bridging, the bridges).
+    const liveView = (v) => v === 'result' || v === 'islands';
+    // What "connect" did to the picture just rendered (report.h's "connect"
+    // object), or null when connect is none.
+    const connectOf = (v) => (liveView(v) ? JSON.parse(session.connectJson()) : null);
     function sendFrame(id, which) {
       const v = which || view;
       const pixels = session.render(v); // a copy, never a view of wasm memory
       send(
         'frame',
         id,
-        { width: session.workingWidth(), height: session.workingHeight(), view: v, pixels: pixels.buffer },
+        {
+          width: session.workingWidth(),
+          height: session.workingHeight(),
+          view: v,
+          pixels: pixels.buffer,
+          connect: connectOf(v),
+        },
         [pixels.buffer],
       );
     }
@@ -85,17 +102,18 @@
     // The picture with fixed regions in their new colour at once (a fix sets
     // them in the best assignment), before the optimiser carries on.
     function sendFixedFrame() {
-      if (view !== 'result') return;
-      const pixels = session.render('result');
+      if (!liveView(view)) return;
+      const pixels = session.render(view);
       send(
         'frame',
         0,
         {
           width: session.workingWidth(),
           height: session.workingHeight(),
-          view: 'result',
+          view,
           fixed: true,
           pixels: pixels.buffer,
+          connect: connectOf(view),
         },
         [pixels.buffer],
       );
@@ -126,7 +144,7 @@
       if (p.done || t - lastFrame >= Math.max(frameMs, 4 * frameCost)) {
         lastFrame = t;
         sendProgress(p);
-        if (view === 'result') {
+        if (liveView(view)) {
           sendFrame(0);
           frameCost = now() - t;
         }
@@ -201,7 +219,7 @@
         const lanes = session.canSegmentFromLanes() ? laneCount({}) : 1;
         const finish = (r, n) => {
           send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n }));
-          if (view !== 'result') sendFrame(0);
+          if (!liveView(view)) sendFrame(0);
           start(true);
         };
         if (lanes <= 1) {
