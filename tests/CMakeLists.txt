@@ -25,6 +25,7 @@ add_executable(wt_tests
   unit/core/test_json.cpp
   unit/core/test_params.cpp
   unit/core/test_rng.cpp
+  unit/core/test_sort.cpp
   # imgproc
   unit/imgproc/test_blur.cpp
   # segment

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "wholetone/core/sort.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/blur.h"
 
@@ -168,8 +169,8 @@ Result<Abstraction> abstractWith(const ImageRGBA8& photo, const ParamSet& params
     }
   // Each lane's shapes are in id order; a stable sort by region restores the
   // one-lane order (a region's own shapes keep their order).
-  std::stable_sort(shapes.begin(), shapes.end(),
-                   [](const RegionShape& x, const RegionShape& y) { return x.region < y.region; });
+  stableSort(shapes.begin(), shapes.end(),
+             [](const RegionShape& x, const RegionShape& y) { return x.region < y.region; });
   a.timings.growth = t.ms();
 
   // 3.3 Flattening.

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "wholetone/core/json.h"
+#include "wholetone/core/sort.h"
 
 namespace wt {
 
@@ -35,7 +36,7 @@ Result<std::string> abstractionReportJson(const AbstractSession& s,
   const bool shapes = style == AbstractStyle::Rdp || style == AbstractStyle::Fourier;
   const int64_t N = int64_t(s.photo().size());
   std::vector<int64_t> sizes = R.sizes;
-  std::sort(sizes.begin(), sizes.end());
+  stableSort(sizes.begin(), sizes.end());
   int64_t unreached = 0;
   int unreachedComponents = 0;
   for (int32_t src : a.flat.sourceRegion) unreachedComponents += src < 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "wholetone/core/sort.h"
 #include "wholetone/imgproc/blur.h"
 
 namespace wt {
@@ -129,7 +130,8 @@ Result<SeedPlacement> placeSeeds(const LabImage& lab, const SeedParams& p,
     out.seeds.push_back(sd);
   }
   // Smaller residuals expand first: the order is the region id order.
-  std::sort(out.seeds.begin(), out.seeds.end(), [W](const Seed& a, const Seed& b) {
+  // A total order: each seed is a pixel of its own component.
+  stableSort(out.seeds.begin(), out.seeds.end(), [W](const Seed& a, const Seed& b) {
     if (a.residual != b.residual) return a.residual < b.residual;
     return int64_t(a.y) * W + a.x < int64_t(b.y) * W + b.x;
   });

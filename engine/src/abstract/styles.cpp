@@ -13,6 +13,7 @@
 #include "wholetone/core/detmath.h"
 #include "wholetone/core/image_io.h"
 #include "wholetone/core/rng.h"
+#include "wholetone/core/sort.h"
 #include "wholetone/imgproc/resize.h"
 #include "wholetone/vector/raster.h"
 #include "wholetone/vector/svg.h"
@@ -329,7 +330,7 @@ void smoothShapesFourier(std::vector<RegionShape>& shapes, int coefficients) {
 namespace {
 
 void sortLargestFirst(std::vector<RegionShape>& shapes) {
-  std::stable_sort(shapes.begin(), shapes.end(), [](const RegionShape& a, const RegionShape& b) {
+  stableSort(shapes.begin(), shapes.end(), [](const RegionShape& a, const RegionShape& b) {
     if (a.area != b.area) return a.area > b.area;
     return a.region < b.region;
   });
@@ -365,7 +366,8 @@ ImageRGBA8 renderShapes(const ImageRGBA8& background, std::vector<RegionShape> s
         }
       }
     }
-    std::sort(xs.begin(), xs.end(), [](const Crossing& p, const Crossing& q) {
+    // Equal crossings are identical (row and x are all a crossing has).
+    stableSort(xs.begin(), xs.end(), [](const Crossing& p, const Crossing& q) {
       return p.row != q.row ? p.row < q.row : p.x < q.x;
     });
     for (size_t i = 0; i + 1 < xs.size();) {
@@ -482,7 +484,7 @@ Result<PaletteResult> paletteFromImage(const ImageRGBA8& ref, int k, uint64_t se
     Rgb8 c = overWhite(p);
     packed[i] = (uint32_t(c.r) << 16) | (uint32_t(c.g) << 8) | c.b;
   }
-  std::sort(packed.begin(), packed.end());
+  stableSort(packed.begin(), packed.end());
   std::vector<uint32_t> colour;
   std::vector<double> weight;
   for (size_t i = 0; i < packed.size();) {
@@ -499,7 +501,7 @@ Result<PaletteResult> paletteFromImage(const ImageRGBA8& ref, int k, uint64_t se
     std::vector<std::pair<double, uint32_t>> keyed;
     for (auto& c : pal)
       keyed.push_back({rgb8ToLab(c).L, (uint32_t(c.r) << 16) | (uint32_t(c.g) << 8) | c.b});
-    std::sort(keyed.begin(), keyed.end());
+    stableSort(keyed.begin(), keyed.end());
     pal.clear();
     for (auto& kv : keyed)
       pal.push_back({uint8_t(kv.second >> 16), uint8_t(kv.second >> 8), uint8_t(kv.second)});

@@ -55,6 +55,7 @@
 #include "simd4.h"
 #include "wholetone/core/color.h"
 #include "wholetone/core/detmath.h"
+#include "wholetone/core/sort.h"
 #include "wholetone/segment/edges.h"
 #include "wholetone/segment/segment.h"
 
@@ -598,8 +599,8 @@ struct BorderSum {
 
 // Sorts by key and merges equal keys (the sums are integers: any order).
 void reduceBorders(std::vector<BorderSum>& v) {
-  std::sort(v.begin(), v.end(),
-            [](const BorderSum& a, const BorderSum& b) { return a.key < b.key; });
+  stableSort(v.begin(), v.end(),
+             [](const BorderSum& a, const BorderSum& b) { return a.key < b.key; });
   size_t out = 0;
   for (size_t i = 0; i < v.size(); ++i) {
     if (out > 0 && v[out - 1].key == v[i].key) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "wholetone/core/detmath.h"
+#include "wholetone/core/sort.h"
 
 namespace wt {
 
@@ -60,7 +61,7 @@ std::vector<Overlap> overlaps(const LabelImage& seg, const IntImage& gt) {
     for (size_t i = 0; i < n; ++i) g[i] = uint32_t(id[size_t(int64_t(gt.values[i]) - lo)]);
   } else {
     std::vector<int32_t> ids(gt.values);
-    std::sort(ids.begin(), ids.end());
+    stableSort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     G = ids.size();
     for (size_t i = 0; i < n; ++i)
@@ -78,7 +79,7 @@ std::vector<Overlap> overlaps(const LabelImage& seg, const IntImage& gt) {
   }
   std::vector<uint64_t> keys(n);
   for (size_t i = 0; i < n; ++i) keys[i] = uint64_t(seg.labels[i]) * G + g[i];
-  std::sort(keys.begin(), keys.end());
+  stableSort(keys.begin(), keys.end());
   for (size_t i = 0; i < keys.size();) {
     size_t j = i;
     while (j < keys.size() && keys[j] == keys[i]) ++j;
@@ -129,7 +130,7 @@ Result<double> boundaryRecall(const LabelImage& seg, const IntImage& gt, double 
   for (int dy = -R; dy <= R; ++dy)
     for (int dx = -R; dx <= R; ++dx)
       if (double(dx) * dx + double(dy) * dy <= r * r) disk.push_back({dx, dy});
-  std::stable_sort(disk.begin(), disk.end(), [](const auto& a, const auto& b) {
+  stableSort(disk.begin(), disk.end(), [](const auto& a, const auto& b) {
     return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
   });
   int64_t total = 0, hit = 0;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <string>
 
+#include "wholetone/core/sort.h"
+
 namespace wt {
 
 Result<std::vector<EdgeChain>> findEdgeChains(const LabelImage& labels, const RegionGraph& g,
@@ -33,7 +35,7 @@ Result<std::vector<EdgeChain>> findEdgeChains(const LabelImage& labels, const Re
     }
   }
   if (keys.empty()) return out;
-  std::sort(keys.begin(), keys.end());
+  stableSort(keys.begin(), keys.end());
   // Cracks as (pair index, vertex u, vertex v), vertices keyed y * (W + 1) + x.
   struct Crack {
     int pair;
@@ -65,8 +67,8 @@ Result<std::vector<EdgeChain>> findEdgeChains(const LabelImage& labels, const Re
       }
     }
   }
-  std::stable_sort(cracks.begin(), cracks.end(),
-                   [](const Crack& p, const Crack& q) { return p.pair < q.pair; });
+  stableSort(cracks.begin(), cracks.end(),
+             [](const Crack& p, const Crack& q) { return p.pair < q.pair; });
   // Per pair: incidence list (vertex, crack) sorted by vertex; chains start
   // at vertices whose degree is not 2, then the remaining loops.
   struct Inc {
@@ -84,7 +86,8 @@ Result<std::vector<EdgeChain>> findEdgeChains(const LabelImage& labels, const Re
       inc.push_back({cracks[k].u, int(k - s)});
       inc.push_back({cracks[k].v, int(k - s)});
     }
-    std::sort(inc.begin(), inc.end(), [](const Inc& p, const Inc& q) {
+    // Equal incidences are identical (vertex and crack are all they have).
+    stableSort(inc.begin(), inc.end(), [](const Inc& p, const Inc& q) {
       return p.vtx != q.vtx ? p.vtx < q.vtx : p.crack < q.crack;
     });
     used.assign(e - s, 0);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "wholetone/core/sort.h"
+
 namespace wt {
 
 namespace {
@@ -232,7 +234,8 @@ void Polish::buildClusters() {
       cand.end = int(clusterMembers_.size());
     }
   }
-  std::sort(candidates_.begin(), candidates_.end(), [](const Cluster& a, const Cluster& b) {
+  // A total order: one candidate per (threshold, root).
+  stableSort(candidates_.begin(), candidates_.end(), [](const Cluster& a, const Cluster& b) {
     if (a.area != b.area) return a.area > b.area;
     if (a.threshold != b.threshold) return a.threshold < b.threshold;
     return a.root < b.root;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <string>
 
+#include "wholetone/core/sort.h"
+
 namespace wt {
 
 namespace {
@@ -16,7 +18,7 @@ std::string sizeText(int w, int h) { return std::to_string(w) + "x" + std::to_st
 // O(WH log F) time, O(F) memory beyond the output.
 std::vector<int32_t> denseFeatures(const IntImage& f, int& numFeatures) {
   std::vector<int32_t> uniq(f.values.begin(), f.values.end());
-  std::sort(uniq.begin(), uniq.end());
+  stableSort(uniq.begin(), uniq.end());
   uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
   std::vector<int32_t> order(uniq.size(), -1);
   std::vector<int32_t> out(f.values.size());
@@ -279,7 +281,8 @@ Result<RegionGraph> buildRegionGraph(const LabelImage& labels, const ImageRGBA8&
         if (row[x] != below[x]) count(row[x], below[x]);
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const RegionEdge& u, const RegionEdge& v) {
+  // A total order: one edge per region pair.
+  stableSort(edges.begin(), edges.end(), [](const RegionEdge& u, const RegionEdge& v) {
     return u.a != v.a ? u.a < v.a : u.b < v.b;
   });
   for (auto& e : edges) {

@@ -6,6 +6,7 @@
 
 #include "wholetone/abstract/abstraction.h"
 #include "wholetone/core/image_io.h"
+#include "wholetone/core/sort.h"
 #include "wholetone/core/stopwatch.h"
 #include "wholetone/imgproc/overlay.h"
 #include "wholetone/imgproc/resize.h"
@@ -201,7 +202,7 @@ Status Session::setFeatures(const IntImage& f) {
       ids.push_back(v);
       last = v;
     }
-  std::sort(ids.begin(), ids.end());
+  stableSort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   featureIds_ = std::move(ids);
   std::vector<FeatureFix> kept;

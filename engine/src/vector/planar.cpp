@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "wholetone/core/sort.h"
 #include "wholetone/vector/raster.h"
 #include "wholetone/vector/svg.h"
 
@@ -134,7 +135,7 @@ Result<ColourMapVector> vectorizeColourMap(const ImageRGBA8& pic, const TraceOpt
     packed[i] = (uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2];
   }
   std::vector<uint32_t> distinct = packed;
-  std::sort(distinct.begin(), distinct.end());
+  stableSort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   std::vector<int32_t> colour(N);
   m.area.assign(distinct.size(), 0);
@@ -256,14 +257,14 @@ Result<std::string> colourMapSvg(const ColourMapVector& m, int outW, int outH,
     if (ch.right >= 0 && ch.right < nc) halves.push_back({ch.right, a, b, int(i), false});
     if (ch.left >= 0 && ch.left < nc) halves.push_back({ch.left, b, a, int(i), true});
   }
-  std::stable_sort(halves.begin(), halves.end(), [](const Half& p, const Half& q) {
+  stableSort(halves.begin(), halves.end(), [](const Half& p, const Half& q) {
     return p.colour != q.colour ? p.colour < q.colour : p.from < q.from;
   });
   // Colours largest first (ties by index).
   std::vector<int> order(static_cast<size_t>(nc));
   for (int c = 0; c < nc; ++c) order[size_t(c)] = c;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int p, int q) { return m.area[size_t(p)] > m.area[size_t(q)]; });
+  stableSort(order.begin(), order.end(),
+             [&](int p, int q) { return m.area[size_t(p)] > m.area[size_t(q)]; });
   std::vector<uint8_t> used(halves.size(), 0);
   std::vector<SvgFill> fills;
   for (int c : order) {

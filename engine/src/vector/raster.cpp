@@ -7,6 +7,7 @@
 #include <string>
 
 #include "wholetone/core/image_io.h"
+#include "wholetone/core/sort.h"
 #include "wholetone/core/status.h"
 
 namespace wt {
@@ -148,7 +149,8 @@ Result<Bitmap> rasterizeTracing(const Tracing& tr, double scale, FillRule rule) 
   }
   for (int r = 0; r < oh; ++r) {
     auto b = cr.begin() + count[size_t(r)], en = cr.begin() + count[size_t(r) + 1];
-    std::sort(b, en, [](const Cross& p, const Cross& q) { return p.x < q.x; });
+    // Crossings at the same x bound empty spans: their order changes no pixel.
+    stableSort(b, en, [](const Cross& p, const Cross& q) { return p.x < q.x; });
     int wind = 0;
     uint8_t* row = &out.bits[size_t(r) * size_t(ow)];
     for (auto it = b; it != en; ++it) {
@@ -369,8 +371,8 @@ void ScanlineAccumulator<C>::addPolygon(const std::vector<Point2>& pts, const do
 template <int C>
 void ScanlineAccumulator<C>::sweep(const std::function<void(int, const double*)>& row) {
   if (w_ == 0 || h_ == 0) return;
-  std::stable_sort(edges_.begin(), edges_.end(),
-                   [](const Edge& p, const Edge& q) { return p.ymin < q.ymin; });
+  stableSort(edges_.begin(), edges_.end(),
+             [](const Edge& p, const Edge& q) { return p.ymin < q.ymin; });
   std::vector<double> acc(size_t(w_ + 2) * C, 0.0), out(size_t(w_) * C);
   std::vector<size_t> active;
   size_t next = 0;
@@ -455,8 +457,8 @@ void StrokeCoverage::addPolyline(const std::vector<Point2>& pts) {
 void StrokeCoverage::row(int y, double* cov) {
   std::fill(cov, cov + w_, 0.0);
   if (!sorted_) {
-    std::stable_sort(segs_.begin(), segs_.end(),
-                     [](const Seg& p, const Seg& q) { return p.ymin < q.ymin; });
+    stableSort(segs_.begin(), segs_.end(),
+               [](const Seg& p, const Seg& q) { return p.ymin < q.ymin; });
     sorted_ = true;
     active_.clear();
     next_ = 0;
@@ -537,8 +539,8 @@ void paintLayers(ImageRGBA8& img, const std::vector<ColourLayer>& layers, bool a
         l.ymin = std::min(l.ymin, e.ymin), l.ymax = std::max(l.ymax, e.ymax);
         l.edges.push_back(e);
       }
-    std::stable_sort(l.edges.begin(), l.edges.end(),
-                     [](const LEdge& p, const LEdge& q) { return p.ymin < q.ymin; });
+    stableSort(l.edges.begin(), l.edges.end(),
+               [](const LEdge& p, const LEdge& q) { return p.ymin < q.ymin; });
   }
   struct Run {
     int a, b;
@@ -585,8 +587,8 @@ void paintLayers(ImageRGBA8& img, const std::vector<ColourLayer>& layers, bool a
       l.active.resize(keep);
       if (cells.empty()) continue;
       // Runs of constant coverage: from each touched cell to the next.
-      std::stable_sort(cells.begin(), cells.end(),
-                       [](const Cell& p, const Cell& q) { return p.x < q.x; });
+      stableSort(cells.begin(), cells.end(),
+                 [](const Cell& p, const Cell& q) { return p.x < q.x; });
       runs.clear();
       double sum = 0;
       for (size_t k = 0; k < cells.size();) {
