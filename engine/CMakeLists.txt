@@ -106,7 +106,8 @@ if(EMSCRIPTEN)
   # Download size (issue 18: the npm package under 300 KB gzipped; the .wasm
   # is most of it): the files that do no per-pixel or per-sweep work are
   # compiled for size (-Os), the kernels stay at -O3. Cold: EXIF, parameters,
-  # JSON, reports, the sessions (orchestration), SVG and PBM text, metrics; the
+  # JSON, reports, the sessions (orchestration), SVG and PBM text, metrics, the
+  # segmentation time estimate; the
   # binding (wasm/CMakeLists.txt) likewise. Warm: the abstraction's styles,
   # lane merging and assembly, which run once per picture after the growth.
   # Measured from 5dcef03 (`npm run bench -- pack`, gzipped): wholetone.wasm
@@ -125,7 +126,8 @@ if(EMSCRIPTEN)
     src/threshold/anneal_options.cpp src/threshold/fixes.cpp src/threshold/report.cpp
     src/threshold/session.cpp src/abstract/report.cpp src/abstract/session.cpp
     src/vector/svg.cpp src/vector/pbm.cpp src/imgproc/overlay.cpp src/segment/metrics.cpp
-    src/abstract/styles.cpp src/abstract/abstraction.cpp src/abstract/lanes.cpp)
+    src/abstract/styles.cpp src/abstract/abstraction.cpp src/abstract/lanes.cpp
+    src/segment/cost.cpp)
   set_source_files_properties(${WT_WASM_SIZE_FILES} PROPERTIES COMPILE_OPTIONS -Os)
 endif()
 

@@ -16,6 +16,7 @@
 #include <exception>
 #include <limits>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,16 +42,28 @@ void throwIfError(const wt::Status& s) {
   if (!s) throwJsError(s.message());
 }
 
-// Run f, converting C++ exceptions into JS Errors with a message.
-template <typename F>
-auto guarded(F&& f) -> decltype(f()) {
+// Runs call(ctx), converting C++ exceptions into JS Errors with a message.
+// One function for every entry point (guarded below only adapts its
+// callable to it): a try/catch per entry point was about 10 KB of the
+// .wasm (issue 18: the npm package's size).
+void runGuarded(void (*call)(void*), void* ctx) {
   try {
-    return f();
+    call(ctx);
   } catch (const std::bad_alloc&) {
     throwJsError("out of memory (the image or its segmentation is too large for the browser)");
   } catch (const std::exception& e) {
     throwJsError(std::string("internal error: ") + e.what());
   }
+}
+
+// Run f, converting C++ exceptions into JS Errors with a message.
+template <typename F>
+auto guarded(F&& f) -> decltype(f()) {
+  using R = decltype(f());
+  std::optional<R> result;
+  auto run = [&] { result.emplace(f()); };
+  runGuarded([](void* p) { (*static_cast<decltype(run)*>(p))(); }, &run);
+  return std::move(*result);
 }
 
 std::vector<uint8_t> bytesFromJs(const val& data) {
