@@ -2,7 +2,8 @@
 # build.sh - incremental builds under build/ (one CMake tree, see CMakeLists.txt).
 #   scripts/build.sh native   build/native: libwholetone, CLI, Catch2 tests
 #   scripts/build.sh asan     build/asan: the same under AddressSanitizer + UBSan
-#   scripts/build.sh wasm     build/wasm: web/engine/wholetone.{js,wasm} + wholetone-cli.js
+#   scripts/build.sh wasm     build/wasm: web/engine/wholetone.{js,wasm} + wholetone-cli.js,
+#                             then the npm package in build/package/ (scripts/package.mjs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${WT_JOBS:-2}"
@@ -22,7 +23,8 @@ for target in "$@"; do
     wasm)
       [ -f build/wasm/CMakeCache.txt ] || emcmake cmake -S . -B build/wasm -DCMAKE_BUILD_TYPE=Release \
         -DCMAKE_CROSSCOMPILING_EMULATOR=/usr/bin/node >/dev/null
-      cmake --build build/wasm -j"$jobs" ;;
+      cmake --build build/wasm -j"$jobs"
+      node scripts/package.mjs ;;
     *) echo "build.sh: unknown target '$target' (native|asan|wasm)" >&2; exit 2 ;;
   esac
 done

@@ -1,7 +1,8 @@
 // pack-size.mjs - `npm run bench` (or `npm run bench -- pack`): the npm
 // package's size as a user downloads it, beside issue 18's goal (everything
-// shipped under 300 KB gzipped): the tarball `npm pack` writes, and each
-// file's own gzipped size, largest first.
+// shipped under 300 KB gzipped): the tarball `npm pack` writes of the
+// package as built (build/package/, scripts/package.mjs: the shipped
+// scripts minified), and each file's own gzipped size, largest first.
 //   node scripts/bench/pack-size.mjs
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
@@ -10,7 +11,7 @@ import path from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../build/package');
 const GOAL = 300 * 1024;
 const dir = mkdtempSync(path.join(tmpdir(), 'wt-pack-'));
 try {

@@ -145,7 +145,7 @@ test('npm pack: the tarball, unpacked under another site, is importable and work
   const tmp = mkdtempSync(path.join(tmpdir(), 'wt-pack-'));
   t.after(() => rmSync(tmp, { recursive: true, force: true }));
   const out = execFileSync('npm', ['pack', '--silent', '--pack-destination', tmp], {
-    cwd: root,
+    cwd: path.join(root, 'build/package'),
     encoding: 'utf8',
   });
   const tgz = path.join(tmp, out.trim().split('\n').pop());

@@ -6,10 +6,10 @@ import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { root } from './support.mjs';
 
-// Packs the repository into a fresh folder under build/pack/ (one per call:
+// Packs the npm package (build/package/, assembled by `scripts/build.sh wasm`:
+// scripts/package.mjs) into a fresh folder under build/pack/ (one per call:
 // test files run in parallel; removed when the process exits) and returns the
-// tarball's path. --ignore-scripts: the tests run after the build (prepack
-// would only rebuild web/engine/).
+// tarball's path.
 const made = [];
 process.on('exit', () => {
   for (const d of made) rmSync(d, { recursive: true, force: true });
@@ -20,7 +20,7 @@ export function packTarball() {
   const dir = mkdtempSync(path.join(parent, 'p-'));
   made.push(dir);
   const out = execFileSync('npm', ['pack', '--silent', '--ignore-scripts', '--pack-destination', dir], {
-    cwd: root,
+    cwd: path.join(root, 'build/package'),
     encoding: 'utf8',
   });
   return path.join(dir, out.trim().split('\n').pop());
