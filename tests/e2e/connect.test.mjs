@@ -5,18 +5,9 @@
 // the picture back exactly.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp } from './support.mjs';
+import { openApp, FAST } from './support.mjs';
 
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
-const FAST =
-  '/#settings=' +
-  Buffer.from(
-    JSON.stringify({
-      format: 'wholetone-settings',
-      version: 1,
-      values: { cooling: 0.95, patience: 40, restarts: 0 },
-    }),
-  ).toString('base64url');
 
 // The red channel of #view under a name (kept in the page).
 const snap = (page, name) =>

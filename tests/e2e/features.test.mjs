@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import path from 'node:path';
 import { writeFileSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { openApp } from './support.mjs';
+import { openApp, FAST } from './support.mjs';
 import { fixtures, dataDir, needData } from '../node/support.mjs';
 import { encodeGreyPng } from '../node/png.mjs';
 
@@ -53,17 +53,6 @@ const differing = (page, a, b) =>
     [a, b],
   );
 const pixel = (page, name, i) => page.evaluate(([n, i]) => window.wtSnaps[n][i], [name, i]);
-// A quicker optimiser (fewer sweeps) keeps each run about a second: the
-// tests are about what changes, not about the best picture.
-const FAST =
-  '/#settings=' +
-  Buffer.from(
-    JSON.stringify({
-      format: 'wholetone-settings',
-      version: 1,
-      values: { cooling: 0.95, patience: 40, restarts: 0 },
-    }),
-  ).toString('base64url');
 // A horizontal brush stroke across the picture at height fraction fy.
 async function stroke(page, fy, fx0 = 0.1, fx1 = 0.9) {
   await page.locator('#view').scrollIntoViewIfNeeded();

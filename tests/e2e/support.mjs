@@ -24,6 +24,19 @@ export const CHROMIUM_ARGS = [
 // options.origin: open a page of a server already running there (e.g. a
 // bundler's dev server) instead of starting one; options.serve: extra options
 // for startServer (headers, MIME types).
+// A page path whose settings (in the link) make a quicker optimiser (fewer
+// sweeps): each run takes about a second, for tests about what changes
+// rather than about the best picture.
+export const FAST =
+  '/#settings=' +
+  Buffer.from(
+    JSON.stringify({
+      format: 'wholetone-settings',
+      version: 1,
+      values: { cooling: 0.95, patience: 40, restarts: 0 },
+    }),
+  ).toString('base64url');
+
 export async function openApp(t, urlPath = '/', options = {}) {
   const server = options.origin ? null : await startServer(0, '127.0.0.1', options.root, options.serve);
   const origin = options.origin || `http://127.0.0.1:${server.address().port}`;
