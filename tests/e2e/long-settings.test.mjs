@@ -186,3 +186,28 @@ test('long settings: Cancel during an imported settings file keeps its other val
   assert.ok(await page.isHidden('#long-offer'), 'nothing long to ask about');
   assert.deepEqual(problems, []);
 });
+
+// Issue 21 item 1: a slider moved while the engine is busy (here with a long
+// segmentation) is saved when it is moved, not when the engine answers: a
+// reload at once brings it back (and asks about the long settings again).
+test('long settings: a slider moved while the engine is busy survives an immediate reload', async (t) => {
+  const { page, problems } = await openApp(t);
+  await waitDone(page);
+  await page.$eval('#advanced', (d) => (d.open = true));
+  await setLongSettings(page);
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.click('#long-run');
+  await page.waitForFunction(() => /Segmenting .* \d+ %/.test(document.getElementById('status').textContent));
+  await page.fill('[data-param="w-col"] input[type=number]', '7');
+  await page.dispatchEvent('[data-param="w-col"] input[type=number]', 'change');
+  assert.match(await text(page, 'status'), /Segmenting .* \d+ %/, 'the engine is still busy');
+  await page.reload();
+  await page.waitForSelector('#long-offer:not([hidden])', { timeout: 30000 });
+  await page.$eval('#advanced', (d) => (d.open = true));
+  assert.equal(await shownValue(page, 'w-col'), '7');
+  assert.equal(await shownValue(page, 'hs'), '96');
+  await page.click('#long-keep');
+  await waitDone(page);
+  assert.equal(await shownValue(page, 'w-col'), '7', 'kept through "use the default settings"');
+  assert.deepEqual(problems, []);
+});
