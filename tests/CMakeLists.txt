@@ -51,6 +51,7 @@ add_executable(wt_tests
   unit/abstract/test_seeds.cpp
   unit/abstract/test_growth.cpp
   unit/abstract/test_growth_exact.cpp
+  unit/abstract/test_growth_queue.cpp
   unit/abstract/test_ownership.cpp
   unit/abstract/test_lanes.cpp
   unit/abstract/test_styles.cpp

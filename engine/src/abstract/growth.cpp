@@ -10,6 +10,7 @@
 #include <memory>
 #include <new>
 
+#include "wholetone/abstract/growth_queue.h"
 #include "wholetone/abstract/ownership.h"
 
 namespace wt {
@@ -33,65 +34,6 @@ struct GrowNode {
   uint8_t pad[6];
 };
 static_assert(sizeof(GrowNode) == 32, "GrowNode is one 32-byte record");
-
-// Monotone priority queue (radix heap, Ahuja et al. 1990) over the bit
-// patterns of non-negative float costs, which order like the values. Dijkstra
-// never pushes a key below the last one popped, so a key lives in the bucket
-// given by the highest bit in which it differs from that last key; a pop
-// refills bucket 0 by redistributing the first non-empty bucket around its
-// minimum. Equal keys come out last-in first-out: deterministic, and any order
-// among equal costs is a valid best-first order.
-class RadixHeap {
- public:
-  // An item is (key << 32 | value), built in a register (two 32-bit stores
-  // read back as one 64-bit load would stall store forwarding).
-  void clear() {
-    for (auto& b : b_) b.clear();
-    last_ = 0;
-    size_ = 0;
-    nonEmpty_ = 0;
-  }
-  bool empty() const { return size_ == 0; }
-  // The item the next pop returns when no push comes first, or nullptr when
-  // that needs a redistribution (used only for prefetching).
-  const uint64_t* peekCheap() const { return b_[0].empty() ? nullptr : &b_[0].back(); }
-  void push(uint32_t key, int32_t value) {
-    const int b = bucket(key);
-    b_[b].push_back((uint64_t(key) << 32) | uint32_t(value));
-    nonEmpty_ |= uint64_t(1) << b;
-    ++size_;
-  }
-  uint64_t pop() {
-    if (b_[0].empty()) {
-      // First non-empty bucket from the occupancy mask (bit 0 is clear).
-      const int i = __builtin_ctzll(nonEmpty_);
-      std::vector<uint64_t>& src = b_[i];
-      uint64_t m = src[0];
-      for (uint64_t it : src) m = std::min(m, it);
-      last_ = uint32_t(m >> 32);
-      for (uint64_t it : src) {
-        const int b = bucket(uint32_t(it >> 32));
-        b_[b].push_back(it);
-        nonEmpty_ |= uint64_t(1) << b;
-      }
-      src.clear();
-      nonEmpty_ &= ~(uint64_t(1) << i);
-    }
-    std::vector<uint64_t>& b0 = b_[0];
-    uint64_t it = b0.back();
-    b0.pop_back();
-    if (b0.empty()) nonEmpty_ &= ~uint64_t(1);
-    --size_;
-    return it;
-  }
-
- private:
-  int bucket(uint32_t key) const { return key == last_ ? 0 : 32 - __builtin_clz(key ^ last_); }
-  std::vector<uint64_t> b_[33];
-  uint32_t last_ = 0;
-  size_t size_ = 0;
-  uint64_t nonEmpty_ = 0;  // bit b set when bucket b holds items
-};
 
 inline uint32_t floatBits(float f) {
   uint32_t u;
@@ -267,29 +209,33 @@ OverlappingRegions growRegionsReference(const LabImage& lab, const std::vector<S
 // The fast path (GrowthMode::Fast and Full): the same Algorithm 1, the same
 // radix heap, keys and push order (so equal costs pop in the same order and
 // the regions are identical), with the per-pixel state cut to what a
-// neighbour test needs:
-//  - one 16-byte record per pixel of a grid padded by a one-pixel frame: the
-//    colour and a 32-bit stamp (region id + 1; 0xFFFFFFFF on the frame), so
-//    `stamp >= current` rejects both "already reached by this region" and
-//    "outside the image" in one compare (no border tests), and the colour of
-//    a new neighbour is in the same cache line as its stamp (measured ~10 %
-//    faster than a separate 16-bit stamp array; no stamp wrap either);
+// neighbour test needs (issue 16 item 2):
+//  - a per-region weight grid: one float per pixel of a grid padded by a
+//    one-pixel frame, holding the pixel's node weight D(s, v)^2 for the
+//    current seed s while v is unreached, and -1 once this region has reached
+//    it (and always on the frame). The weights of a row are computed when the
+//    region first needs that row (a row stamp per row: region id + 1), with
+//    exactly the reference's float expression, so a relaxation is one 4-byte
+//    load, a compare and an add: no colour loads, no per-pixel stamps, no
+//    border tests, and the grid is 4 bytes per pixel (the tiger's 624 KB
+//    stays in a core's L2, the 16-byte colour + stamp record did not). A
+//    region that floods the photo computes each row once (a sequential,
+//    vectorised pass, small beside the ~8 random neighbour tests per visit);
+//    a budgeted region computes only the rows it reaches.
+//  - the 8 neighbour tests are made first into a bit mask (branch-free), and
+//    only the new neighbours are walked, in the reference's order (that
+//    order decides the push order, so ties).
 //  - everything else (the h-1 ancestor costs, depth, pixel index) lives in a
 //    small pool of frontier slots, one per queued pixel, taken at push and
 //    released at pop through a LIFO free list: the pool is as large as the
 //    largest frontier, so it stays in the first-level caches.
 // `hideAgainst` (optional, also fed as a sink) enables the early stop of
 // regions that provably own no pixel (see growRegions in the header).
-struct alignas(16) Colour4 {
-  float L, a, b;
-  uint32_t stamp;  // region id + 1 that reached this pixel; kFrame outside the image
-};
-
 struct SlotHead {
   int32_t q;      // padded pixel index
   int32_t orig;   // y * W + x
   int32_t depth;  // hops from the seed, saturated at h
-  int32_t pad;
+  int32_t row;    // padded row of q (y + 1)
 };
 
 // A frontier slot is its head followed by the parent's ring of h-1 ancestor
@@ -315,14 +261,24 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   out.capped.reserve(seeds.size());
   out.hidden.reserve(seeds.size());
 
-  constexpr uint32_t kFrame = 0xFFFFFFFFu;  // above every stamp: region ids are int32
-  std::vector<Colour4> col(Np, Colour4{0, 0, 0, kFrame});
+  // The colours as three padded planes (read row by row to fill the weight
+  // grid) and the weight grid itself: 16 bytes per padded pixel in all.
+  constexpr float kReached = -1.0f;  // node weights are >= 0
+  std::vector<float> planeL(Np, 0.0f), planeA(Np, 0.0f), planeB(Np, 0.0f);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const size_t q = size_t(y + 1) * Wp + size_t(x + 1);
       const Lab& c = lab.pixels[size_t(y) * W + x];
-      col[q] = Colour4{c.L, c.a, c.b, 0};
+      planeL[q] = c.L;
+      planeA[q] = c.a;
+      planeB[q] = c.b;
     }
+  std::vector<float> wgt(Np, kReached);
+  // rowStamp[row] = id + 1 of the region whose weights the padded row holds;
+  // the frame rows hold no weights and are never filled.
+  constexpr uint32_t kFrameRow = 0xFFFFFFFFu;  // above every stamp: region ids are int32
+  std::vector<uint32_t> rowStamp(size_t(H + 2), 0);
+  rowStamp[0] = rowStamp[size_t(H + 1)] = kFrameRow;
 
   const int h = gp.hops;
   const int R = h - 1;  // ancestor costs kept per frontier slot
@@ -343,13 +299,30 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   auto ringOf = [&](int32_t s) { return slotBytes(s) + sizeof(SlotHead); };
   std::vector<int32_t> members;
   members.reserve(std::min<size_t>(N, size_t(1) << 20));
-  RadixHeap heap;
+  RunRadixHeap heap;
   const float k = float(gp.k);
   const int poffs[8] = {-Wp - 1, -Wp, -Wp + 1, -1, 1, Wp - 1, Wp, Wp + 1};
   const int ooffs[8] = {-W - 1, -W, -W + 1, -1, 1, W - 1, W, W + 1};
   int64_t touched = 0, visited = 0;
   float ru[256];  // ring of the popped pixel: ru[j] = cost j hops above it
   uint32_t cur = 0;
+  float sL = 0, sA = 0, sB = 0;  // the current seed's colour
+
+  // Fills padded row `row` with the current seed's node weights D(s, v)^2,
+  // the reference's expression term by term (-ffp-contract=off: the same
+  // float operations in the same order, so the same bits).
+  auto fillRow = [&](int row) {
+    rowStamp[size_t(row)] = cur;
+    const size_t o = size_t(row) * Wp + 1;
+    const float* L = planeL.data() + o;
+    const float* A = planeA.data() + o;
+    const float* B = planeB.data() + o;
+    float* w = wgt.data() + o;
+    for (int x = 0; x < W; ++x) {
+      const float dL = L[x] - sL, da = A[x] - sA, db = B[x] - sB;
+      w[x] = dL * dL + da * da + db * db;
+    }
+  };
 
   auto takeSlot = [&]() -> int32_t {
     if (!freeSlots.empty()) {
@@ -374,9 +347,13 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
       stopAt = std::min(stopAt, hideAt);
     }
     const int32_t so = int32_t(size_t(seeds[r].y) * W + seeds[r].x);
-    const int32_t sq = int32_t(size_t(seeds[r].y + 1) * Wp + size_t(seeds[r].x + 1));
-    const Colour4 sc = col[size_t(sq)];
-    col[size_t(sq)].stamp = cur;
+    const int srow = seeds[r].y + 1;
+    const int32_t sq = int32_t(size_t(srow) * Wp + size_t(seeds[r].x + 1));
+    sL = planeL[size_t(sq)];
+    sA = planeA[size_t(sq)];
+    sB = planeB[size_t(sq)];
+    fillRow(srow);
+    wgt[size_t(sq)] = kReached;
     ++touched;
     members.clear();
     heap.clear();
@@ -384,7 +361,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     for (int32_t s = int32_t(slots.size() / lps) - 1; s >= 0; --s) freeSlots.push_back(s);
     {
       const int32_t s = takeSlot();
-      writeHead(s, SlotHead{sq, so, 0, 0});
+      writeHead(s, SlotHead{sq, so, 0, srow});
       heap.push(0u, s);
     }
     bool haveT = false;
@@ -420,22 +397,24 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
           std::memcpy(ru + 1, rp, sizeof(float) * size_t(R - 1));
       }
       freeSlots.push_back(slot);
-      if (const uint64_t* nx = heap.peekCheap()) {
-        // Warm the colour rows of the pixel popped next (no effect on results).
-        const int32_t nq = readHead(int32_t(uint32_t(*nx))).q;
-        __builtin_prefetch(&col[size_t(nq - Wp)]);
-        __builtin_prefetch(&col[size_t(nq)]);
-        __builtin_prefetch(&col[size_t(nq + Wp)]);
-      }
-      // Lines 9-19: relax the 8 neighbours.
-      for (int j = 0; j < 8; ++j) {
+      // The weights of the rows above and below, if this region has not
+      // needed them yet (the popped pixel's own row is always filled).
+      if (rowStamp[size_t(hu.row - 1)] < cur) fillRow(hu.row - 1);
+      if (rowStamp[size_t(hu.row + 1)] < cur) fillRow(hu.row + 1);
+      // Lines 9-19: relax the 8 neighbours. Unreached ones first, as a mask.
+      const float* w = wgt.data() + hu.q;
+      unsigned fresh = unsigned(w[-Wp - 1] >= 0.0f) | unsigned(w[-Wp] >= 0.0f) << 1 |
+                       unsigned(w[-Wp + 1] >= 0.0f) << 2 | unsigned(w[-1] >= 0.0f) << 3 |
+                       unsigned(w[1] >= 0.0f) << 4 | unsigned(w[Wp - 1] >= 0.0f) << 5 |
+                       unsigned(w[Wp] >= 0.0f) << 6 | unsigned(w[Wp + 1] >= 0.0f) << 7;
+      while (fresh) {
+        const int j = __builtin_ctz(fresh);
+        fresh &= fresh - 1;
         const int32_t v = hu.q + poffs[j];
-        Colour4& c = col[size_t(v)];
-        if (c.stamp >= cur) continue;  // reached by this region, or the frame
-        c.stamp = cur;
+        float& wv = wgt[size_t(v)];
+        const float alt = C + wv;  // D(s, v)^2 added to the path cost
+        wv = kReached;
         ++touched;
-        const float dL = c.L - sc.L, da = c.a - sc.a, db = c.b - sc.b;
-        const float alt = C + (dL * dL + da * da + db * db);  // D(s, v)^2
         if (haveT || dv == h) {
           if (!haveT) {  // first node h hops from the seed: baseline T
             haveT = true;
@@ -447,7 +426,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
           if (!grow) continue;
         }
         const int32_t s = takeSlot();
-        writeHead(s, SlotHead{v, hu.orig + ooffs[j], dv, 0});
+        writeHead(s, SlotHead{v, hu.orig + ooffs[j], dv, hu.row + (j < 3 ? -1 : j < 5 ? 0 : 1)});
         if (R == 9)
           std::memcpy(ringOf(s), ru, sizeof(float) * 9);
         else if (R > 0)
