@@ -284,9 +284,10 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   const int R = h - 1;  // ancestor costs kept per frontier slot
   const size_t lps = (sizeof(SlotHead) + sizeof(float) * size_t(R) + 63) / 64;  // lines per slot
   std::vector<SlotLine> slots;
-  std::vector<int32_t> freeSlots;
+  std::vector<int32_t> freeSlots;  // LIFO; as long as the pool, nfree of them free
+  size_t nfree = 0;
   slots.reserve(4096 * lps);
-  freeSlots.reserve(4096);
+  freeSlots.reserve(4096);  // grows with the pool
   auto slotBytes = [&](int32_t s) { return slots[size_t(s) * lps].bytes; };
   auto readHead = [&](int32_t s) {
     SlotHead hd;
@@ -297,8 +298,8 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     std::memcpy(slotBytes(s), &hd, sizeof hd);
   };
   auto ringOf = [&](int32_t s) { return slotBytes(s) + sizeof(SlotHead); };
-  std::vector<int32_t> members;
-  members.reserve(std::min<size_t>(N, size_t(1) << 20));
+  std::vector<int32_t> members(N);  // a region pops each pixel at most once
+  size_t nm = 0;
   RunRadixHeap heap;
   const float k = float(gp.k);
   const int poffs[8] = {-Wp - 1, -Wp, -Wp + 1, -1, 1, Wp - 1, Wp, Wp + 1};
@@ -325,13 +326,10 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   };
 
   auto takeSlot = [&]() -> int32_t {
-    if (!freeSlots.empty()) {
-      const int32_t s = freeSlots.back();
-      freeSlots.pop_back();
-      return s;
-    }
+    if (nfree > 0) return freeSlots[--nfree];
     const int32_t s = int32_t(slots.size() / lps);
     slots.resize(slots.size() + lps);
+    freeSlots.resize(slots.size() / lps);
     return s;
   };
 
@@ -355,10 +353,10 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     fillRow(srow);
     wgt[size_t(sq)] = kReached;
     ++touched;
-    members.clear();
+    nm = 0;
     heap.clear();
-    freeSlots.clear();
-    for (int32_t s = int32_t(slots.size() / lps) - 1; s >= 0; --s) freeSlots.push_back(s);
+    nfree = slots.size() / lps;
+    for (size_t s = 0; s < nfree; ++s) freeSlots[s] = int32_t(nfree - 1 - s);
     {
       const int32_t s = takeSlot();
       writeHead(s, SlotHead{sq, so, 0, srow});
@@ -368,7 +366,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     float T = -1, Tk = 0;
     bool stopped = false;
     while (!heap.empty()) {
-      if (int64_t(members.size()) >= stopAt) {
+      if (int64_t(nm) >= stopAt) {
         stopped = true;
         break;
       }
@@ -377,7 +375,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
       const int32_t slot = int32_t(uint32_t(top));
       const float C = bitsFloat(uint32_t(top >> 32));
       const SlotHead hu = readHead(slot);
-      members.push_back(hu.orig);
+      members[nm++] = hu.orig;
       const int dv = hu.depth < h ? hu.depth + 1 : h;
       // A = the node h hops back along a child's path (cost(A) = costA); the
       // slot holds the parent's ring (cost j hops above the parent).
@@ -396,7 +394,9 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
         else
           std::memcpy(ru + 1, rp, sizeof(float) * size_t(R - 1));
       }
-      freeSlots.push_back(slot);
+      freeSlots[nfree++] = slot;
+      if (const uint64_t* nx = heap.peek())  // the slot popped next (no effect on results)
+        __builtin_prefetch(slotBytes(int32_t(uint32_t(*nx))));
       // The weights of the rows above and below, if this region has not
       // needed them yet (the popped pixel's own row is always filled).
       if (rowStamp[size_t(hu.row - 1)] < cur) fillRow(hu.row - 1);
@@ -434,16 +434,16 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
         heap.push(floatBits(alt), s);
       }
     }
-    const bool hidden = stopped && int64_t(members.size()) >= hideAt;
+    const bool hidden = stopped && int64_t(nm) >= hideAt;
     const bool capped = stopped && !hidden;
-    visited += int64_t(members.size());
-    out.sizes.push_back(int64_t(members.size()));
+    visited += int64_t(nm);
+    out.sizes.push_back(int64_t(nm));
     out.baseline.push_back(T);
     out.capped.push_back(capped ? 1 : 0);
     out.hidden.push_back(hidden ? 1 : 0);
     out.numCapped += capped ? 1 : 0;
     out.numHidden += hidden ? 1 : 0;
-    if (sink) sink->onRegion(int(r), members.data(), members.size(), stopped);
+    if (sink) sink->onRegion(int(r), members.data(), nm, stopped);
   }
   out.visited = visited;
   out.touched = touched;

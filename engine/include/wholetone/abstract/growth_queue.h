@@ -20,11 +20,12 @@
 //
 // Complexity: RadixHeap O(log C) amortised per item for 32-bit keys (each
 // item moves to a lower bucket at most 32 times; on the tiger photo about 6
-// times, with one redistribution of about 6 items per pop). RunRadixHeap: a
-// lowest bucket of at most kSortMax items is insertion-sorted into the run
-// (the next items to pop, in pop order) instead of being redistributed, and a
-// push at or below the run's largest key is inserted into it: O(kSortMax) per
-// refill and per such push, O(1) per other push and per pop.
+// times, with one redistribution of about 6 items per pop). RunRadixHeap:
+// buckets by 4-bit digits (an item moves at most 7 times), and a lowest
+// bucket of at most kSortMax items is rank-sorted into the run (the next
+// items to pop, in pop order) instead of being redistributed: O(kSortMax)
+// per item so sorted, O(1) per other push and per pop; a push at or below the
+// run's largest key (rare) is inserted into the run, O(run length).
 // Memory: 8 bytes per queued item (plus std::vector slack).
 // Failure: none (a push below the last popped key breaks the order; the
 // growth never does it, and the queues do not check it).
@@ -111,7 +112,7 @@ class RadixHeap {
 // above d of last, and so every other bucket's items, in place.
 class RunRadixHeap {
  public:
-  static constexpr size_t kSortMax = 32;  // lowest buckets up to this size are sorted
+  static constexpr size_t kSortMax = 64;  // lowest buckets up to this size are sorted
   void clear() {
     if (size_ > 0)
       for (auto& b : b_) b.clear();
@@ -140,6 +141,9 @@ class RunRadixHeap {
     }
     r[at] = it;
   }
+  // The item the next pop returns when no push comes first, or nullptr when
+  // that needs a refill (for prefetching).
+  const uint64_t* peek() const { return run_.empty() ? nullptr : &run_.back(); }
   uint64_t pop() {
     if (run_.empty()) refill();
     const uint64_t it = run_.back();
@@ -171,19 +175,20 @@ class RunRadixHeap {
       hi = std::max(hi, k);
     }
     last_ = lo;
-    if (n <= kSortMax || lo == hi) {
-      // Stable insertion sort by key, descending: equal keys keep push order.
+    if (n <= kSortMax) {
+      // Stable sort by key, descending (equal keys keep push order), by rank:
+      // item j goes after every larger key and every earlier equal key.
+      // Branch-free, so no mispredicted loop exits on these short lists.
       run_.resize(n);
       uint64_t* r = run_.data();
+      uint32_t keys[kSortMax];
+      for (size_t j = 0; j < n; ++j) keys[j] = uint32_t(s[j] >> 32);
       for (size_t j = 0; j < n; ++j) {
-        const uint64_t it = s[j];
-        const uint32_t k = uint32_t(it >> 32);
-        size_t at = j;
-        while (at > 0 && uint32_t(r[at - 1] >> 32) < k) {
-          r[at] = r[at - 1];
-          --at;
-        }
-        r[at] = it;
+        const uint32_t k = keys[j];
+        size_t at = 0;
+        for (size_t i = 0; i < j; ++i) at += keys[i] >= k;
+        for (size_t i = j + 1; i < n; ++i) at += keys[i] > k;
+        r[at] = s[j];
       }
       runTop_ = hi;
     } else {
