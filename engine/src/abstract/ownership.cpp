@@ -25,6 +25,10 @@ void Ownership::onRegion(int id, const int32_t* m, size_t n, bool capped) {
   const int64_t sz = int64_t(n) + (capped ? 1 : 0);
   const int64_t top = int64_t(owner_.size()) + 1;  // histogram bin of "unowned"
   const size_t bin = size_t(std::min(sz, top));
+  // Once every pixel has an owner of size <= largest_, a region at least that
+  // large takes none (strictly smaller wins): skip its members. This is every
+  // region the growth stopped early as hidden (growRegions), most of them.
+  if (largest_ < top && sz >= largest_) return;
   for (size_t i = 0; i < n; ++i) {
     const size_t p = size_t(m[i]);
     // Strictly smaller wins: on equal sizes the lower id (seen first) stays.
