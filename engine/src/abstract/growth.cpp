@@ -1,5 +1,15 @@
 // growth.cpp - GI 2020 section 3.2, the growth mechanism (Algorithm 1):
 // the reference implementation and the fast kernel. See abstract/growth.h.
+// Algorithm: per seed, best-first growth with node weights D(s, v)^2 and the
+// h-hop halting rule; the fast kernel (issue 16 item 2) keeps the seed's
+// weights in a grid filled row by row, tests the 8 neighbours as a bit mask
+// and queues in RunRadixHeap (growth_queue.h), which pops in exactly the
+// reference's RadixHeap order, so both give the same regions byte for byte
+// (tests/unit/abstract/test_growth_exact.cpp, test_growth_queue.cpp).
+// Complexity: O(V) for V pixels visited by all regions (plus O(W) per row a
+// region reaches, to fill its weights); memory in growth.h.
+// Failure: checkGrowthInput's InvalidArgument / TooLarge before any work;
+// the kernels themselves cannot fail (std::bad_alloc aside).
 #include "wholetone/abstract/growth.h"
 
 #include <algorithm>

@@ -4,7 +4,8 @@
 // Lab(seed)|^2, with the h-hop halting rule (see GrowthParams). Regions overlap; each is handed to
 // RegionSinks as it completes.
 //
-// Complexity: seeds O(W*H*sigma); growth O(V log V) where V = total pixels
+// Complexity: seeds O(W*H*sigma); growth O(V) queue work of at most 7 bucket
+// moves per item plus a sort of short runs (growth_queue.h), where V = total pixels
 // visited by all regions = W*H * average overlap (each visited pixel is
 // popped once and its 8 neighbours examined once; the h-hop window is a copy
 // of h-1 ancestor costs per pushed pixel); ownership/flattening/modal colours
@@ -17,14 +18,16 @@
 // region must be grown past that size to know it owns nothing). The opt-in
 // growth budget (an approximation) bounds V by seeds * budget.
 // Contours are O(perimeter) per region, the raster fill O(crossings).
-// Memory: growth keeps a 16-byte colour + stamp record per pixel of a grid
-// padded by one pixel (stamps instead of clearing), a pool of frontier
-// slots (h-1 ancestor costs each) as large as the largest frontier, the heap
-// and one member list as long as the largest region; ownership 16 bytes per
+// Memory: growth keeps 16 bytes per pixel of a grid padded by one pixel (the
+// colour as three float planes, and the current region's node weights, -1
+// once reached, filled row by row as the region first needs a row), a pool
+// of frontier slots (h-1 ancestor costs each) as large as the largest
+// frontier, the queue (abstract/growth_queue.h) and a member list of W*H
+// entries; ownership 16 bytes per
 // pixel. Regions are handed to RegionSinks (ownership, contour tracing) as
 // they complete, so nothing grows with the total overlap. No per-region
-// full-image arrays anywhere. (GrowthMode::Reference, the check, uses a
-// 32-byte record plus h-1 floats per pixel.)
+// full-image arrays anywhere (the one weight grid is refilled by each region).
+// (GrowthMode::Reference, the check, uses a 32-byte record plus h-1 floats per pixel.)
 //
 //
 // Bad input: an empty image, hops outside [1, 255], k <= 0 or seeds outside
