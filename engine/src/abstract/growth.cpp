@@ -274,7 +274,9 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   // The colours as three padded planes (read row by row to fill the weight
   // grid) and the weight grid itself: 16 bytes per padded pixel in all.
   constexpr float kReached = -1.0f;  // node weights are >= 0
-  std::vector<float> planeL(Np, 0.0f), planeA(Np, 0.0f), planeB(Np, 0.0f);
+  // Left uninitialised (fresh pages cost page faults on first touch): a fill
+  // reads only the interior, written here; the frame's weights are -1.
+  std::unique_ptr<float[]> planeL(new float[Np]), planeA(new float[Np]), planeB(new float[Np]);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const size_t q = size_t(y + 1) * Wp + size_t(x + 1);
@@ -308,7 +310,9 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     std::memcpy(slotBytes(s), &hd, sizeof hd);
   };
   auto ringOf = [&](int32_t s) { return slotBytes(s) + sizeof(SlotHead); };
-  std::vector<int32_t> members(N);  // a region pops each pixel at most once
+  // A region pops each pixel at most once; uninitialised, so a budgeted run
+  // touches only the pages its regions fill.
+  std::unique_ptr<int32_t[]> members(new int32_t[N]);
   size_t nm = 0;
   RunRadixHeap heap;
   const float k = float(gp.k);
@@ -318,6 +322,10 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   float ru[256];  // ring of the popped pixel: ru[j] = cost j hops above it
   uint32_t cur = 0;
   float sL = 0, sA = 0, sB = 0;  // the current seed's colour
+  // Columns [fx0, fx1) a row fill covers: a region that stops after L pops
+  // pops pixels at most L-1 hops from its seed and tests neighbours at most L
+  // hops away, so a budgeted region fills only the columns it can reach.
+  int fx0 = 0, fx1 = W;
 
   // Fills padded row `row` with the current seed's node weights D(s, v)^2,
   // the reference's expression term by term (-ffp-contract=off: the same
@@ -325,11 +333,11 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
   auto fillRow = [&](int row) {
     rowStamp[size_t(row)] = cur;
     const size_t o = size_t(row) * Wp + 1;
-    const float* L = planeL.data() + o;
-    const float* A = planeA.data() + o;
-    const float* B = planeB.data() + o;
+    const float* L = planeL.get() + o;
+    const float* A = planeA.get() + o;
+    const float* B = planeB.get() + o;
     float* w = wgt.data() + o;
-    for (int x = 0; x < W; ++x) {
+    for (int x = fx0; x < fx1; ++x) {
       const float dL = L[x] - sL, da = A[x] - sA, db = B[x] - sB;
       w[x] = dL * dL + da * da + db * db;
     }
@@ -360,6 +368,11 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     sL = planeL[size_t(sq)];
     sA = planeA[size_t(sq)];
     sB = planeB[size_t(sq)];
+    {
+      const int64_t reach = std::min<int64_t>(stopAt, W);  // no overflow
+      fx0 = int(std::max<int64_t>(0, int64_t(seeds[r].x) - reach));
+      fx1 = int(std::min<int64_t>(W, int64_t(seeds[r].x) + reach + 1));
+    }
     fillRow(srow);
     wgt[size_t(sq)] = kReached;
     ++touched;
@@ -453,7 +466,7 @@ OverlappingRegions growRegionsFast(const LabImage& lab, const std::vector<Seed>&
     out.hidden.push_back(hidden ? 1 : 0);
     out.numCapped += capped ? 1 : 0;
     out.numHidden += hidden ? 1 : 0;
-    if (sink) sink->onRegion(int(r), members.data(), nm, stopped);
+    if (sink) sink->onRegion(int(r), members.get(), nm, stopped);
   }
   out.visited = visited;
   out.touched = touched;
