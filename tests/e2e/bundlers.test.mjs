@@ -70,7 +70,7 @@ async function checkApp(t, options) {
   assert.equal(r.loaded.width, 451);
   assert.ok(r.segmented.regions > 300, JSON.stringify(r.segmented));
   assert.equal(r.final.done, true);
-  assert.deepEqual(r.rendered, { width: 451, height: 300, view: 'result' });
+  assert.deepEqual(r.rendered, { width: 451, height: 300, view: 'result', connect: null });
   const lanes = await p.evaluate(() => Math.max(1, Math.min(8, navigator.hardwareConcurrency || 1)));
   assert.equal(r.abstract.lanes, lanes, 'the abstraction grew in the lane workers');
   assert.ok(r.abstract.width > 0);

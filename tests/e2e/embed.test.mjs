@@ -263,7 +263,7 @@ window.__results = out;
   assert.equal(r.aborted, 'AbortError');
   assert.equal(r.done, true);
   assert.ok(r.progressCalls >= 1);
-  assert.deepEqual(r.rendered, { width: 451, height: 300, view: 'result' });
+  assert.deepEqual(r.rendered, { width: 451, height: 300, view: 'result', connect: null });
   assert.equal(r.fixes, 1);
   assert.equal(r.png[0], 'image/png');
   assert.ok(r.png[1] > 500);

@@ -174,11 +174,9 @@ function showNotice(text) {
 function clearNotice() {
   $('notice').hidden = true;
 }
-// While the long-segmentation question is on screen, it is the status
-// (what else happens meanwhile does not replace it).
-let asking = null; // {resolve} while the question is on screen
+let asking = null; // {resolve} while the long-segmentation question is on screen
 const status = (t) => {
-  if (!asking) $('status').textContent = t;
+  $('status').textContent = t;
 };
 // The loading state over the picture: a photo being opened covers the
 // previous one until its own first picture is drawn (or it is refused).
@@ -357,6 +355,7 @@ function keepPrevious() {
     };
 }
 function cancelWork() {
+  if (asking) answerLong('cancelled'); // a question about work being cancelled goes too
   const segmenting = engine.inFlight().includes('segment') || restoreResegments;
   const cancelledOpen = opening; // a photo being opened, if any
   opening = null;
@@ -1033,6 +1032,11 @@ async function segment(prefix = '') {
       segmenting = null;
     });
     calibrate(r.ms);
+    // The fix points the engine kept: one per region of the new segmentation.
+    if (r.fixes && r.fixes.length !== state.fixes.length) {
+      state.fixes = r.fixes;
+      updateFixCount();
+    }
     performance.mark('wt:segmented');
     firstFrameDue = true;
     armExplain(); // a change that re-segmented: the run that starts now shows its effect
@@ -1043,7 +1047,8 @@ async function segment(prefix = '') {
     painter.setOverlaySize(r.workingWidth, r.workingHeight);
     const lanes = r.lanes > 1 ? `, grown in ${r.lanes} lanes` : '';
     document.body.dataset.segmentLanes = String(r.lanes || 1);
-    status(`Optimising ${r.regions.toLocaleString('en')} regions…`);
+    // (an undo's question asked meanwhile stays the status)
+    if (!asking) status(`Optimising ${r.regions.toLocaleString('en')} regions…`);
     $('status-numbers').textContent =
       `${r.regions} regions, segmented in ${r.ms.toFixed(0)} ms${lanes}; ${sizeText()}.`;
     if (

@@ -217,8 +217,9 @@
         running = false;
         const gen = ++segmentGen;
         const lanes = session.canSegmentFromLanes() ? laneCount({}) : 1;
+        // fixes: the fix points kept (one per region of the new segmentation).
         const finish = (r, n) => {
-          send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n }));
+          send('segmented', msg.id, Object.assign(r, sizes(), { lanes: n, fixes: fixList() }));
           if (!liveView(view)) sendFrame(0);
           start(true);
         };

@@ -390,6 +390,23 @@ Status Session::startOptimisation() {
   auto o = annealOptionsFrom(params_);
   if (!o) return o.status();
   WT_RETURN_IF_ERROR(annealer_.init(graph_, e.value(), o.value()));
+  // One fix point per region, as fixAt keeps them: after a re-segmentation
+  // two points can fall in one region, and the later one stays (its pin is
+  // the one that wins below, so the picture is the same; only the list
+  // shrinks, and a reload that re-applies the points by fixAt agrees).
+  {
+    std::vector<FixPoint> kept;
+    std::vector<char> seen(size_t(graph_.numRegions), 0);
+    for (size_t i = fixes_.size(); i-- > 0;) {
+      auto r = regionAt(fixes_[i].x, fixes_[i].y);
+      if (!r) return r.status();
+      if (seen[size_t(r.value())]) continue;
+      seen[size_t(r.value())] = 1;
+      kept.push_back(fixes_[i]);
+    }
+    std::reverse(kept.begin(), kept.end());
+    fixes_ = std::move(kept);
+  }
   // Features first, then the points (a later pin of a region wins).
   std::vector<std::pair<int, FixValue>> pins;
   const std::vector<char> pointFixed = pointFixedRegions();

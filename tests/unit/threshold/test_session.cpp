@@ -82,6 +82,24 @@ TEST_CASE("session: fixes pin regions and survive re-segmentation", "[session]")
   CHECK(s.fixedValue(r2.value()) == FixValue::Free);
 }
 
+TEST_CASE("session: a re-segmentation keeps one fix point per region, the later one", "[session]") {
+  Session s = loaded();  // SLIC, region size 6
+  REQUIRE(s.segment().isOk());
+  auto a = s.fixAt(2, 2, FixValue::Black);
+  auto b = s.fixAt(20, 20, FixValue::White);
+  REQUIRE(a.isOk());
+  REQUIRE(b.isOk());
+  REQUIRE(a.value() != b.value());
+  REQUIRE(s.fixes().size() == 2);
+  // Regions as large as the photo: both points fall in one region.
+  REQUIRE(s.setParam("slic-region-size", 200).isOk());
+  REQUIRE(s.segment().isOk());
+  REQUIRE(s.regionAt(2, 2).value() == s.regionAt(20, 20).value());
+  REQUIRE(s.fixes().size() == 1);  // as fixAt would keep them
+  CHECK(s.fixes()[0].x == 20);
+  CHECK(s.fixedValue(s.regionAt(2, 2).value()) == FixValue::White);  // the later pin won before too
+}
+
 TEST_CASE("session: bad input is refused and changes nothing", "[session][bad]") {
   Session s = loaded();
   REQUIRE(s.segment().isOk());
