@@ -136,7 +136,9 @@ class Session {
   // ---- pipeline -------------------------------------------------------------
   // Segments with the current parameters (or takes the given labels), splits
   // by features, builds the graph and starts a fresh optimisation with the
-  // fixes re-applied by position. progress: segment.h's hook (how far the
+  // fixes re-applied by position (one point per region: where two fall in
+  // one region of the new segmentation, the later stays, as fixAt keeps
+  // them). progress: segment.h's hook (how far the
   // segmenter is, called from inside this call).
   Status segment(const SegmentProgress& progress = {});
   // How long segment() would take with the current parameters at the
