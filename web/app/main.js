@@ -1024,8 +1024,11 @@ async function segment(prefix = '') {
     headStartSegment = null;
     if (!head && !(await mayRunSegmentation())) return; // a newer photo or question took over
     if (gen !== segmentGen) return; // a newer segmentation was asked for meanwhile
-    document.body.dataset.state = 'segmenting';
-    status(`${what} …`);
+    if (!asking) {
+      // (an undo's question asked meanwhile stays on screen and in the status)
+      document.body.dataset.state = 'segmenting';
+      status(`${what} …`);
+    }
     chart.reset();
     segmenting = { what, t0: performance.now() };
     const r = await (head || call('segment', {})).finally(() => {
@@ -2186,20 +2189,29 @@ async function restoreState(s) {
   // step's value too.
   const sent = new Set(Object.keys(inFlight));
   const pending = [...Object.keys(segBatch), ...Object.keys(sendBatch), ...sent];
-  const diff = {};
-  let resegment = false;
-  for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values), ...pending])) {
-    const c = controls.get(name);
-    if (!c) continue;
-    const want = enumText(c.spec, name in s.values ? s.values[name] : c.spec.default);
-    const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
-    if (want === have && sameValue(c.spec, c.get(), want) && !sent.has(name)) continue;
-    diff[name] = want; // (also a control showing a change not applied yet: it goes back)
-    if (resegments(c.spec) && (want !== have || sent.has(name))) resegment = true;
-  }
+  clearTimeout(segTimer);
+  segBatch = {};
+  sendBatch = {};
+  for (const name of controls.keys()) bumpEpoch(name);
+  const stepDiff = () => {
+    const diff = {};
+    let resegment = false;
+    for (const name of new Set([...Object.keys(state.values), ...Object.keys(s.values), ...pending])) {
+      const c = controls.get(name);
+      if (!c) continue;
+      const want = enumText(c.spec, name in s.values ? s.values[name] : c.spec.default);
+      const have = enumText(c.spec, name in state.values ? state.values[name] : c.spec.default);
+      if (want === have && sameValue(c.spec, c.get(), want) && !sent.has(name)) continue;
+      diff[name] = want; // (also a control showing a change not applied yet: it goes back)
+      if (resegments(c.spec) && (want !== have || sent.has(name))) resegment = true;
+    }
+    return { diff, resegment };
+  };
+  let { diff, resegment } = stepDiff();
   // A step back to segmentation settings estimated as long is asked for
-  // first, as any segmentation is (issue 21); "keep" leaves the step undone
-  // and the page as it was.
+  // first, as any segmentation is (issue 21). "Keep" leaves the step undone:
+  // the controls show the values in force (a change not applied yet was
+  // dropped above, so it goes back too: saved as shown).
   const segDiff = Object.fromEntries(
     Object.entries(diff).filter(
       ([n]) =>
@@ -2207,12 +2219,14 @@ async function restoreState(s) {
         !sameValue(controls.get(n).spec, state.values[n] ?? controls.get(n).spec.default, diff[n]),
     ),
   );
-  if (Object.keys(segDiff).length && !(await mayRestoreSegmentation(segDiff)))
-    throw Object.assign(new Error('kept the last settings'), { kept: true });
-  clearTimeout(segTimer);
-  segBatch = {};
-  sendBatch = {};
-  for (const name of controls.keys()) bumpEpoch(name);
+  if (Object.keys(segDiff).length) {
+    if (!(await mayRestoreSegmentation(segDiff))) {
+      revertControls(Object.fromEntries(pending.filter((n) => controls.has(n)).map((n) => [n, 0])));
+      persist();
+      throw Object.assign(new Error('kept the last settings'), { kept: true });
+    }
+    ({ diff, resegment } = stepDiff()); // against the values in force now
+  }
   const featuresDiffer = s.features !== painter.snapshot();
   // The worker keeps the assignment buffer of a snapshot: send a copy.
   const fields = {
