@@ -993,7 +993,7 @@ function showSegValues(values) {
 // A segmentation's progress: the status says how far it is and, once it
 // can tell, how long is left.
 function onSegmentProgress(msg) {
-  if (!segmenting) return;
+  if (!segmenting || asking) return; // (an undo's question stays the status)
   const pct = Math.round(msg.done * 100);
   const elapsed = (performance.now() - segmenting.t0) / 1000;
   const left = msg.done > 0.05 ? (elapsed * (1 - msg.done)) / msg.done : null;
@@ -2248,6 +2248,10 @@ async function restoreState(s) {
     restoreResegments = false;
     if (fields.resegment) segmenting = null;
   });
+  // What the optimiser reported while the step was in flight was held back
+  // (busyWith); with a tiny graph it may have finished then, so it is shown
+  // now (else the page stayed "segmenting": random-interaction seed 11).
+  if (lastProgress && !busyWith() && !asking) showProgress(lastProgress);
   state.values = { ...s.values };
   setControls(diff);
   state.fixes = s.fixes.map((f) => ({ ...f }));
