@@ -13,6 +13,18 @@ string(FIND "${WT_STB_IMAGE}" "${WT_STB_BAD}" WT_STB_AT)
 if(WT_STB_AT GREATER -1)
   string(REPLACE "${WT_STB_BAD}" "${WT_STB_BAD}\n   if (c < 0 || c >= 256) return -1;  /* wholetone: bounds check */"
     WT_STB_IMAGE "${WT_STB_IMAGE}")
+  # A corrupt stream can also run out of bits: the bit readers then shifted
+  # by a negative count (undefined; found by fuzz_decode). As upstream 2.28
+  # does, they return zeros instead; a valid file never runs out.
+  string(REPLACE "if (j->code_bits < n) stbi__grow_buffer_unsafe(j);"
+    "if (j->code_bits < n) stbi__grow_buffer_unsafe(j);\n   if (j->code_bits < n) return 0;  /* wholetone: out of bits */"
+    WT_STB_IMAGE "${WT_STB_IMAGE}")
+  string(REPLACE "if (j->code_bits < 1) stbi__grow_buffer_unsafe(j);"
+    "if (j->code_bits < 1) stbi__grow_buffer_unsafe(j);\n   if (j->code_bits < 1) return 0;  /* wholetone: out of bits */"
+    WT_STB_IMAGE "${WT_STB_IMAGE}")
+  string(REPLACE "         s = r & 15; // combined length"
+    "         s = r & 15; // combined length\n         if (s > j->code_bits) return stbi__err(\"bad huffman code\", \"Corrupt JPEG\");  /* wholetone: out of bits */"
+    WT_STB_IMAGE "${WT_STB_IMAGE}")
   file(WRITE ${CMAKE_BINARY_DIR}/stb-patched/stb_image.h "${WT_STB_IMAGE}")
   set(WT_STB_PATCHED_DIR ${CMAKE_BINARY_DIR}/stb-patched)
 else()
