@@ -5,33 +5,10 @@
 // the picture back exactly.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, FAST } from './support.mjs';
+import { openApp, FAST, snap, differing } from './support.mjs';
 
 const waitDone = (page, timeout = 30000) => page.waitForSelector('body[data-state="done"]', { timeout });
 
-// The red channel of #view under a name (kept in the page).
-const snap = (page, name) =>
-  page.$eval(
-    '#view',
-    (c, n) => {
-      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-      const r = new Uint8Array(d.length / 4);
-      for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
-      (window.wtSnaps ||= {})[n] = r;
-    },
-    name,
-  );
-const differing = (page, a, b) =>
-  page.evaluate(
-    ([a, b]) => {
-      const x = window.wtSnaps[a],
-        y = window.wtSnaps[b];
-      let n = 0;
-      for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
-      return n;
-    },
-    [a, b],
-  );
 // 4-connected components of black (or white) pixels of #view.
 const components = (page, black) =>
   page.$eval(

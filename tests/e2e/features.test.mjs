@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import path from 'node:path';
 import { writeFileSync, readFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { openApp, FAST } from './support.mjs';
+import { openApp, FAST, snap, differing } from './support.mjs';
 import { fixtures, dataDir, needData } from '../node/support.mjs';
 import { encodeGreyPng } from '../node/png.mjs';
 
@@ -24,33 +24,6 @@ const waitRestores = (page, n) =>
     (k) => Number(document.body.dataset.restores) === k && document.body.dataset.state === 'done',
     n,
     { timeout: 30000 },
-  );
-// Pictures stay in the page (reading a whole canvas out through the
-// devtools protocol costs seconds): snap() keeps the red channel of #view
-// under a name, differing() counts the pixels where two snaps differ.
-const snap = (page, name) =>
-  page.$eval(
-    '#view',
-    (c, n) => {
-      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-      const r = new Uint8Array(d.length / 4);
-      for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
-      (window.wtSnaps ||= {})[n] = r;
-      return { width: c.width, height: c.height };
-    },
-    name,
-  );
-const differing = (page, a, b) =>
-  page.evaluate(
-    ([a, b]) => {
-      const x = window.wtSnaps[a],
-        y = window.wtSnaps[b];
-      if (x.length !== y.length) return -1;
-      let n = 0;
-      for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
-      return n;
-    },
-    [a, b],
   );
 const pixel = (page, name, i) => page.evaluate(([n, i]) => window.wtSnaps[n][i], [name, i]);
 // A horizontal brush stroke across the picture at height fraction fy.

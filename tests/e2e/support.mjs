@@ -140,3 +140,31 @@ export async function clickCancelTimed(page, selector = '#cancel') {
   await page.click(selector);
   return Math.round(await page.evaluate(() => window.__cancelLatency));
 }
+
+// Pictures stay in the page (reading a whole canvas out through the
+// devtools protocol costs seconds): snap() keeps the red channel of #view
+// under a name, differing() counts the pixels where two snaps differ.
+export const snap = (page, name) =>
+  page.$eval(
+    '#view',
+    (c, n) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      const r = new Uint8Array(d.length / 4);
+      for (let i = 0; i < r.length; ++i) r[i] = d[4 * i];
+      (window.wtSnaps ||= {})[n] = r;
+      return { width: c.width, height: c.height };
+    },
+    name,
+  );
+export const differing = (page, a, b) =>
+  page.evaluate(
+    ([a, b]) => {
+      const x = window.wtSnaps[a],
+        y = window.wtSnaps[b];
+      if (x.length !== y.length) return -1;
+      let n = 0;
+      for (let i = 0; i < x.length; ++i) n += x[i] !== y[i];
+      return n;
+    },
+    [a, b],
+  );
