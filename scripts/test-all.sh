@@ -17,6 +17,14 @@ log=build/test-logs; mkdir -p "$log"
 
 tier() { echo; echo "=== $1 ($(( $(date +%s) - start )) s)"; }
 
+# The first lines of each failure's message in a node --test log (the
+# message, the replay command, the last actions), so that the summary alone
+# says what failed where the log files are not kept.
+failures() {
+  awk '/^not ok|^    not ok/ {n = 0; p = 1} p && /^ *error: / {e = 1} p && e {print; if (++n >= 45) {p = 0; e = 0}}
+       p && /^ *(stack|location|code|failureType): / && n > 0 {p = 0; e = 0}' "$1" | cut -c1-240
+}
+
 count_ctest() {  # "100% tests passed, 0 tests failed out of 13"
   local line; line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$1" | tail -1)
   if [ -z "$line" ]; then failed=$((failed + 1)); broken+=("$2"); return; fi
@@ -53,16 +61,16 @@ fi
 
 tier "3. node: wasm module, worker logic, native vs wasm CLI"
 node --test --test-concurrency=2 tests/node/ > "$log/node.log" 2>&1
-grep -E '^not ok|^# (pass|fail)' "$log/node.log" | cut -c1-300; count_node "$log/node.log" "node tests"
+grep -E '^not ok|^# (pass|fail)' "$log/node.log" | cut -c1-300; failures "$log/node.log"; count_node "$log/node.log" "node tests"
 
 tier "4. browser (Playwright + /usr/bin/chromium)"
 node --test --test-concurrency=1 tests/e2e/ > "$log/e2e.log" 2>&1
-grep -E '^not ok|^# (pass|fail)' "$log/e2e.log" | cut -c1-300; count_node "$log/e2e.log" "browser tests"
+grep -E '^not ok|^# (pass|fail)' "$log/e2e.log" | cut -c1-300; failures "$log/e2e.log"; count_node "$log/e2e.log" "browser tests"
 
 tier "4b. random interaction in the browser (seed ${WT_RANDOM_SEED:-20261223}, ${WT_RANDOM_ACTIONS:-120} actions)"
 node --test tests/random/ > "$log/random.log" 2>&1
 grep -E '^not ok|^# (pass|fail)' "$log/random.log" | cut -c1-300
-grep -E '^    replay: ' "$log/random.log" | head -1
+failures "$log/random.log"
 count_node "$log/random.log" "random interaction"
 
 tier "5. fuzzing (libFuzzer + ASan + UBSan, ${WT_FUZZ_SECONDS:-25} s per target)"

@@ -296,22 +296,26 @@ test(`random interaction: seed ${SEED}, ${ACTIONS} actions`, async (t) => {
     await settle();
     t.diagnostic(`${ACTIONS} actions, JS heap ${((await heap()) / 1e6).toFixed(1)} MB at the end`);
   } catch (err) {
+    // The page's state and the last actions first: a summary that keeps
+    // only the first lines of a failure still says what went wrong where.
+    const state = await page
+      .evaluate(() =>
+        JSON.stringify({
+          dataset: { ...document.body.dataset },
+          cancel: !document.getElementById('cancel').hidden,
+          view: document.getElementById('view').width,
+          abstractStatus: document.getElementById('abstract-status').textContent,
+          error: document.getElementById('error').textContent,
+          notice: document.getElementById('notice').textContent,
+        }),
+      )
+      .catch(() => '?');
     err.message +=
       `\n  replay: WT_RANDOM_SEED=${SEED} WT_RANDOM_ACTIONS=${ACTIONS} node --test tests/random/` +
-      `\n  last actions:\n    ${log.join('\n    ')}` +
       `\n  status: ${await page.textContent('#status').catch(() => '?')}` +
-      `\n  page: ${await page
-        .evaluate(() =>
-          JSON.stringify({
-            dataset: { ...document.body.dataset },
-            cancel: !document.getElementById('cancel').hidden,
-            view: document.getElementById('view').width,
-            abstractStatus: document.getElementById('abstract-status').textContent,
-            error: document.getElementById('error').textContent,
-            notice: document.getElementById('notice').textContent,
-          }),
-        )
-        .catch(() => '?')}`;
+      `\n  page: ${state}` +
+      `\n  last actions (of ${log.length}):\n    ${log.slice(-25).join('\n    ')}`;
+    t.diagnostic(`every action:\n${log.join('\n')}`);
     throw err;
   }
   assert.deepEqual(problems, []);

@@ -665,6 +665,19 @@ let segTimer = null,
 let gestureOpen = false; // a slider drag is one undo step
 function onParamChange(name, value, committed) {
   const spec = controls.get(name).spec;
+  // A "change" to the value in force, with nothing of this control waiting,
+  // is no change: no undo step, no segmentation. A number box fires one
+  // when it loses focus after a value was typed and already applied (found
+  // by the random-interaction test: that late change, landing during an
+  // undo, was kept in the segmentation's batch and applied after the step,
+  // so the box showed the step's value and the engine had the other).
+  if (
+    committed &&
+    !gestureOpen &&
+    !(name in segBatch || name in sendBatch || name in inFlight) &&
+    sameValue(spec, value, name in state.values ? state.values[name] : defaultValue(spec))
+  )
+    return;
   if (!gestureOpen) timeline.record();
   gestureOpen = !committed;
   if (name === 'method') showMethodParams();
@@ -2253,7 +2266,15 @@ async function restoreState(s) {
   // now (else the page stayed "segmenting": random-interaction seed 11).
   if (lastProgress && !busyWith() && !asking) showProgress(lastProgress);
   state.values = { ...s.values };
-  setControls(diff);
+  // A change made while the step was in flight is newer than the step: it
+  // stays shown and is applied after it (its batch or its call is on the
+  // way), so what is shown, saved and applied agree.
+  const newer = new Set([
+    ...Object.keys(segBatch),
+    ...Object.keys(sendBatch),
+    ...Object.keys(inFlight).filter((n) => !sent.has(n)),
+  ]);
+  setControls(Object.fromEntries(Object.entries(diff).filter(([n]) => !newer.has(n))));
   state.fixes = s.fixes.map((f) => ({ ...f }));
   state.featureFixes = s.featureFixes.map((f) => ({ ...f }));
   if (featuresDiffer) state.featureIds = featureIdsOf(s.features);
