@@ -45,6 +45,10 @@ const controls = new Map(); // name -> control
 const specOf = (name) => state.specs.params.find((p) => p.name === name);
 const chart = createEnergyChart(document.getElementById('chart'), document.getElementById('chart-legend'));
 const STORAGE_KEY = 'wholetone-settings';
+// A whole number with thousands separators ("12,000,000"), as
+// toLocaleString('en') writes it, without its first call's cost (about 30 ms
+// of ICU set-up on the main thread, on the first picture's path).
+const grouped = (n) => String(Math.round(n)).replace(/\B(?=(\d{3})+(?!\d))/g, ',');
 const ADVANCED_KEY = 'wholetone-advanced'; // the "Advanced" disclosure open or shut
 // Started at once, while the worker and its wasm start (issue 20: the first
 // picture under a second): the stored photo (IndexedDB) and the sample.
@@ -273,8 +277,11 @@ early.headStart = (async () => {
     return null;
   }
   if (/^#settings=/.test(location.hash)) return null;
-  const rec = await early.stored;
-  if (rec || !early.sample || openSeq !== 0) return null;
+  // Not waiting for IndexedDB (on a new profile it answers after 150-250 ms,
+  // often after the engine is up): a stored photo without saved settings
+  // happens only where localStorage failed to save, and then the stored
+  // photo simply opens after the sample's head start.
+  if (!early.sample) return null;
   const { url } = early.sample;
   const bytes = await early.sample.bytes;
   if (openSeq !== 0) return null;
@@ -571,7 +578,7 @@ function cannotShow(spec) {
     current(name) !== 0 &&
     current(name) >= state.width * state.height
   )
-    return `No effect on this photo: it has only ${(state.width * state.height).toLocaleString('en')} pixels, so it is optimised at full size.`;
+    return `No effect on this photo: it has only ${grouped(state.width * state.height)} pixels, so it is optimised at full size.`;
   if ((name === 'w-group' || name === 'p') && !painter.hasFeatures())
     return 'No effect until there are features: paint some (Features) or load a label image.';
   if (
@@ -1030,7 +1037,7 @@ async function segment(prefix = '') {
   document.body.dataset.state = 'segmenting';
   const w = state.workingWidth || state.width,
     h = state.workingHeight || state.height;
-  const what = `${prefix}Segmenting ${w.toLocaleString('en')} × ${h.toLocaleString('en')}`;
+  const what = `${prefix}Segmenting ${grouped(w)} × ${grouped(h)}`;
   status(`${what} …`);
   try {
     const head = headStartSegment;
@@ -1064,7 +1071,7 @@ async function segment(prefix = '') {
     const lanes = r.lanes > 1 ? `, grown in ${r.lanes} lanes` : '';
     document.body.dataset.segmentLanes = String(r.lanes || 1);
     // (an undo's question asked meanwhile stays the status)
-    if (!asking) status(`Optimising ${r.regions.toLocaleString('en')} regions…`);
+    if (!asking) status(`Optimising ${grouped(r.regions)} regions…`);
     $('status-numbers').textContent =
       `${r.regions} regions, segmented in ${r.ms.toFixed(0)} ms${lanes}; ${sizeText()}.`;
     if (
@@ -1141,7 +1148,7 @@ function drawFrame(msg) {
 // report.h): islands found, bridges laid, in words under the controls; the
 // Islands view is offered while it is on.
 function showConnect(c) {
-  const n = (k, one, many) => `${k.toLocaleString('en')} ${k === 1 ? one : many}`;
+  const n = (k, one, many) => `${grouped(k)} ${k === 1 ? one : many}`;
   let text = '';
   if (c) {
     const colour = c.colour === 'black' ? 'black' : 'white';
