@@ -906,20 +906,29 @@ const segValuesKey = (changed = {}) =>
         ),
       ]),
   );
+// The long-segmentation question for these values (null: the ones in
+// force; else the changed ones over them, estimated on a copy in the
+// engine): 'run' when short or approved (an approval is kept for these
+// settings, this photo and this working size), else the user's answer
+// ('keep', or 'superseded' by a newer question or photo). estimate(seconds)
+// gets the engine's estimate before anything is asked.
 // via: the request function (restoreEngine passes rawCall, see call()).
+async function askIfLong(values, via = call, estimate = () => {}) {
+  const est = await via('estimateSegment', values ? { values } : {});
+  estimate(est.seconds);
+  const seconds = est.seconds * segRate;
+  const key = `${segValuesKey(values || {})} ${state.photo?.name} ${est.cause}`;
+  if (seconds <= ASK_ABOVE_S || approvedSeg === key) return 'run';
+  const answer = await askLongSegmentation(seconds, est.cause);
+  if (answer === 'run') approvedSeg = key;
+  return answer;
+}
+// Before a segmentation with the values in force: true to run it; "keep"
+// goes back to the settings that last worked and asks again for them.
 async function mayRunSegmentation(via = call) {
   for (;;) {
-    const est = await via('estimateSegment', {});
-    const seconds = est.seconds * segRate;
-    estimated = { seconds: est.seconds };
-    // Approved for these settings, this photo and this working size.
-    const key = `${segValuesKey()} ${state.photo?.name} ${est.cause}`;
-    if (seconds <= ASK_ABOVE_S || approvedSeg === key) return true;
-    const answer = await askLongSegmentation(seconds, est.cause);
-    if (answer === 'run') {
-      approvedSeg = key;
-      return true;
-    }
+    const answer = await askIfLong(null, via, (seconds) => (estimated = { seconds }));
+    if (answer === 'run') return true;
     if (answer !== 'keep') return false;
     await keepLastSegmentation(via);
   }
@@ -929,22 +938,14 @@ function durationText(s) {
   if (s < 5400) return `${Math.round(s / 60)} minutes`;
   return `${(s / 3600).toFixed(1)} hours`;
 }
-// An undo or redo that changes segmentation values: estimated with them
-// (on a copy in the engine) and asked for when long; false: not approved.
+// An undo or redo that changes segmentation values: false when not approved
+// ("keep" leaves the step undone: restoreState keeps the values in force).
 async function mayRestoreSegmentation(values) {
-  const est = await call('estimateSegment', { values });
-  const seconds = est.seconds * segRate;
-  const key = `${segValuesKey(values)} ${state.photo?.name} ${est.cause}`;
-  if (seconds <= ASK_ABOVE_S || approvedSeg === key) return true;
-  const answer = await askLongSegmentation(seconds, est.cause);
-  if (answer === 'run') {
-    approvedSeg = key;
-    return true;
-  }
+  const answer = await askIfLong(values);
   // Not run: the page shows what the optimiser does again (its reports
   // were held back while the question was on screen).
   if (answer === 'keep' && lastProgress) showProgress(lastProgress);
-  return false;
+  return answer === 'run';
 }
 function askLongSegmentation(seconds, cause) {
   if (asking) asking.resolve('superseded');
