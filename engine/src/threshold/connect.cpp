@@ -11,6 +11,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "wholetone/core/sort.h"
+
 namespace wt {
 
 namespace {
@@ -288,7 +290,8 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
       if (y > 0) near(i - size_t(W));
       if (y + 1 < H) near(i + size_t(W));
     }
-    std::sort(touch.begin(), touch.end());
+    // (core/sort.h: pairs in their total order; equal ones are identical.)
+    stableSort(touch.begin(), touch.end());
     touch.erase(std::unique(touch.begin(), touch.end()), touch.end());
     std::vector<uint64_t> paint(size_t(regions->numRegions), 0);
     for (size_t i = 0; i < n; ++i)
@@ -304,7 +307,10 @@ Result<ConnectResult> connectBitmap(Bitmap& bm, const std::vector<float>& tone,
       k = e;
     }
   }
-  std::sort(cands.begin(), cands.end(), [](const Cand& u, const Cand& v) {
+  // A total order (core/sort.h: the same result as std::sort): one pixel
+  // bridge per pair of pieces (`best`) and one flip per region, so no two
+  // candidates agree on (cost, a, b, region).
+  stableSort(cands.begin(), cands.end(), [](const Cand& u, const Cand& v) {
     if (u.cost != v.cost) return u.cost < v.cost;
     if (u.a != v.a) return u.a < v.a;
     if (u.b != v.b) return u.b < v.b;
