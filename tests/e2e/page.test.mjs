@@ -225,6 +225,30 @@ test('studio: settings and fixes persist across reloads; bad settings are refuse
   assert.deepEqual(problems, []);
 });
 
+// Issue 20: a first visit opens the sample without waiting for IndexedDB
+// (decided from localStorage alone). A photo stored there without saved
+// settings (localStorage cleared or unable to save) is not lost: it opens
+// after the sample.
+test('studio: a stored photo without saved settings still opens after a reload', async (t) => {
+  const { page, problems } = await openApp(t);
+  await waitDone(page);
+  await page.setInputFiles('#file', path.join(fixtures, 'small.png'));
+  await page.waitForFunction(
+    () => document.body.dataset.photo === 'small.png' && document.body.dataset.state === 'done',
+  );
+  await page.evaluate(() => localStorage.clear());
+  await page.goto(page.url().replace(/#.*$/, ''));
+  await page.waitForFunction(
+    () => document.body.dataset.photo === 'small.png' && document.body.dataset.state === 'done',
+    null,
+    {
+      timeout: 30000,
+    },
+  );
+  assert.equal(await page.evaluate(() => document.getElementById('view').width), 64);
+  assert.deepEqual(problems, []);
+});
+
 test('studio: a photo above the pixel limit is refused with an offer to downscale', async (t) => {
   // A link that lowers the engine's pixel limit below the sample's 451x300.
   const hash = Buffer.from(

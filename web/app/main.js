@@ -1410,7 +1410,17 @@ async function startStudio(info) {
   persistReady = true; // what was saved is applied (or refused, with a message): save from now on
   pendingFeatures = readStoredFeatures();
   const offered = offerUnfinishedOpening(); // shown while the saved photo opens
-  if (!(await openStoredPhoto())) await openUrl($('sample').value);
+  if (await early.headStart) {
+    // A first visit (no saved settings): the sample's decoding and
+    // segmentation are in the engine already, so it opens at once, without
+    // waiting for IndexedDB (on a new profile its answer often comes after
+    // the engine is up, issue 20). A stored photo there all the same (kept
+    // where localStorage could not save) opens after it, unless the user
+    // has opened something meanwhile.
+    await openUrl($('sample').value);
+    const seq = openSeq;
+    if ((await early.stored) && seq === openSeq) await openStoredPhoto();
+  } else if (!(await openStoredPhoto())) await openUrl($('sample').value);
   await offered;
   showStartupNotes();
 }
