@@ -2210,6 +2210,12 @@ function sameValue(spec, shown, v) {
 }
 async function restoreState(s) {
   if (!s || s.photo !== state.photo) return;
+  // A new worker being given back the last state that worked (after a
+  // Cancel or a crash) changes the values in force: the step is worked out
+  // against what that leaves (found by the long-settings test: an undo
+  // waiting behind a cancelled long segmentation was estimated against the
+  // values the Cancel then took back, and ran the long one unasked).
+  while (callsHeld) await callsHeld.promise;
   clearTimeout(featureTimer);
   featureTimer = null;
   // Changes not applied yet (debounced, or sent and not answered) belong to
@@ -2251,11 +2257,18 @@ async function restoreState(s) {
     ),
   );
   if (Object.keys(segDiff).length) {
-    if (!(await mayRestoreSegmentation(segDiff))) {
+    // Estimated with every segmentation value the step leaves, so the
+    // estimate does not depend on what the engine holds meanwhile.
+    const target = {};
+    for (const [n, c] of controls)
+      if (resegments(c.spec))
+        target[n] = n in segDiff ? segDiff[n] : n in state.values ? state.values[n] : c.spec.default;
+    if (!(await mayRestoreSegmentation(target))) {
       revertControls(Object.fromEntries(pending.filter((n) => controls.has(n)).map((n) => [n, 0])));
       persist();
       throw Object.assign(new Error('kept the last settings'), { kept: true });
     }
+    while (callsHeld) await callsHeld.promise;
     ({ diff, resegment } = stepDiff()); // against the values in force now
   }
   const featuresDiffer = s.features !== painter.snapshot();
