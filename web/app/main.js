@@ -691,7 +691,12 @@ function onParamChange(name, value, committed) {
   if (sendsAtOnce(spec)) {
     sendBatch[name] = value;
     targetNeedsStrength(name, sendBatch);
-    if (committed) watchChange([name]);
+    if (committed) {
+      watchChange([name]);
+      // Saved as shown at once, not at the next animation frame's send (a
+      // reload right after a change lost it: the long-settings test).
+      persist();
+    }
     if (!sendTimer) sendTimer = requestAnimationFrame(sendNow);
   } else if (committed && resegments(spec)) {
     clearTimeout(segTimer);
