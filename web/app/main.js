@@ -246,6 +246,10 @@ function releaseCalls() {
   callsHeld = null;
   if (held) held.release();
 }
+// Resolves once no new worker is being restored (at once when none is).
+async function restored() {
+  while (callsHeld) await callsHeld.promise;
+}
 function call(type, fields, transfer) {
   if (callsHeld) return callsHeld.promise.then(() => call(type, fields, transfer));
   return rawCall(type, fields, transfer);
@@ -898,18 +902,20 @@ let segRate = 1.5; // wasm in a browser against the native reference, until meas
 let estimated = null; // {seconds} of the segmentation about to run, scaled
 let approvedSeg = null; // the segmentation settings the user said to run
 let segmenting = null; // {what, t0} while a segmentation runs (its progress)
-// The segmentation values (with `changed` over state.values), as a key.
-const segValuesKey = (changed = {}) =>
-  JSON.stringify(
+// The segmentation values in force, with `changed` over them (every
+// control that re-segments), and the same as a key.
+const segValuesWith = (changed = {}) =>
+  Object.fromEntries(
     [...controls]
       .filter(([, c]) => resegments(c.spec))
       .map(([name, c]) => [
         name,
-        enumText(
-          c.spec,
-          name in changed ? changed[name] : name in state.values ? state.values[name] : c.spec.default,
-        ),
+        name in changed ? changed[name] : name in state.values ? state.values[name] : c.spec.default,
       ]),
+  );
+const segValuesKey = (changed = {}) =>
+  JSON.stringify(
+    Object.entries(segValuesWith(changed)).map(([n, v]) => [n, enumText(controls.get(n).spec, v)]),
   );
 // The long-segmentation question for these values (null: the ones in
 // force; else the changed ones over them, estimated on a copy in the
@@ -2220,7 +2226,7 @@ async function restoreState(s) {
   // against what that leaves (found by the long-settings test: an undo
   // waiting behind a cancelled long segmentation was estimated against the
   // values the Cancel then took back, and ran the long one unasked).
-  while (callsHeld) await callsHeld.promise;
+  await restored();
   clearTimeout(featureTimer);
   featureTimer = null;
   // Changes not applied yet (debounced, or sent and not answered) belong to
@@ -2264,16 +2270,12 @@ async function restoreState(s) {
   if (Object.keys(segDiff).length) {
     // Estimated with every segmentation value the step leaves, so the
     // estimate does not depend on what the engine holds meanwhile.
-    const target = {};
-    for (const [n, c] of controls)
-      if (resegments(c.spec))
-        target[n] = n in segDiff ? segDiff[n] : n in state.values ? state.values[n] : c.spec.default;
-    if (!(await mayRestoreSegmentation(target))) {
+    if (!(await mayRestoreSegmentation(segValuesWith(segDiff)))) {
       revertControls(Object.fromEntries(pending.filter((n) => controls.has(n)).map((n) => [n, 0])));
       persist();
       throw Object.assign(new Error('kept the last settings'), { kept: true });
     }
-    while (callsHeld) await callsHeld.promise;
+    await restored();
     ({ diff, resegment } = stepDiff()); // against the values in force now
   }
   const featuresDiffer = s.features !== painter.snapshot();
