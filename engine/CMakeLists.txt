@@ -42,6 +42,7 @@ add_library(wt_engine STATIC
   src/core/image_io.cpp
   src/core/json.cpp
   src/core/params.cpp
+  src/core/png_encode.cpp
   # imgproc: blur, resize
   src/imgproc/blur.cpp
   src/imgproc/resize.cpp
@@ -110,37 +111,52 @@ endif()
 if(EMSCRIPTEN)
   # Native wasm exceptions: zero-cost, so hot loops are not routed through JS
   # invoke_ wrappers; the binding catches and rethrows JS Errors.
-  set(WASM_FLAGS -fwasm-exceptions -msimd128)
+  # Link-time optimisation and emmalloc are for the download size (below).
+  set(WASM_FLAGS -fwasm-exceptions -msimd128 -flto)
   target_compile_options(wt_engine PUBLIC ${WASM_FLAGS})
-  target_link_options(wt_engine PUBLIC ${WASM_FLAGS})
+  target_link_options(wt_engine PUBLIC ${WASM_FLAGS} -sMALLOC=emmalloc)
   set(WT_WASM_MEMORY -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=33554432 -sMAXIMUM_MEMORY=2147483648
     PARENT_SCOPE)
   set(WT_WASM_MEMORY -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=33554432 -sMAXIMUM_MEMORY=2147483648)
   # Download size (issue 18: the npm package under 300 KB gzipped; the .wasm
-  # is most of it): the files that do no per-pixel or per-sweep work are
-  # compiled for size (-Os), the kernels stay at -O3. Cold: EXIF, parameters,
-  # JSON, reports, the sessions (orchestration), SVG and PBM text, metrics, the
-  # segmentation time estimate; the
-  # binding (wasm/CMakeLists.txt) likewise. Warm: the abstraction's styles,
-  # lane merging and assembly, which run once per picture after the growth.
-  # Measured from 5dcef03 (`npm run bench -- pack`, gzipped): wholetone.wasm
-  # 315.9 KB -> 286.7 KB, the tarball 388.6 -> 359.7 KB; the benchmark stages'
-  # wasm times showed no systematic change (medians within the machine's
-  # noise, +-15% on a loaded 2-core machine; the commit messages have the
-  # tables). image_io.cpp (stb_image) stays at -O3: at -Os the .wasm is 19 KB
-  # smaller but decoding a photo took 15-40% longer (fastest of 25 in-process
-  # decodes: RainDrops.jpg 61 -> 71 ms, progressive FreshFlower.jpg 28 -> 41 ms,
-  # coffee.png 7.0 -> 9.0 ms). -Os on the kernels too (segment/, the annealer,
-  # the growth, vector/ tracing and raster, imgproc/) would save ~45 KB more
-  # but makes the engine 2.5-3x slower. Outputs are the same bits
-  # (-ffp-contract=off everywhere; tests/node check native == wasm).
+  # is most of it). Outputs are the same bits whatever the choice here
+  # (-ffp-contract=off everywhere; tests/node check native == wasm). Sizes
+  # are `npm run bench -- pack` (gzipped); speeds the fastest of 3-7
+  # in-process runs in node, interleaved, on this project's 2-core machine.
+  # - The files that do no per-pixel or per-sweep work are compiled for size
+  #   (-Os), the kernels stay at -O3. Cold: EXIF, parameters, JSON, reports,
+  #   the sessions (orchestration), SVG and PBM text, metrics, the
+  #   segmentation time estimate; the binding (wasm/CMakeLists.txt) likewise.
+  #   Warm: the abstraction's styles, lane merging and assembly, which run
+  #   once per picture after the growth. From 5dcef03: wholetone.wasm 315.9
+  #   -> 286.7 KB, no systematic change in the benchmark stages.
+  # - Decoding (image_io.cpp, stb_image) at -Os: 17 KB smaller. A 12 MP JPEG
+  #   decodes in 131 ms instead of 122 (+7%), RainDrops.jpg 38 instead of 34,
+  #   the progressive FreshFlower.jpg 25 instead of 21, coffee.png 6.3
+  #   instead of 5.1: a few per cent of opening a photo, which segments for
+  #   seconds. Encoding (png_encode.cpp, stb_image_write) stays at -O3: at
+  #   -Os a 12 MP PNG export took 332 ms instead of 231.
+  # - Once-per-segmentation or once-per-export work at -Os too: the region
+  #   graph, tracing (vector/trace.cpp, planar.cpp), the abstraction's seeds
+  #   and ownership. With the above, 10.7 KB smaller; segmenting (graph
+  #   included) 1-3% slower, an SVG export of a 1 MP picture 26 ms instead of
+  #   20, the abstraction unchanged. imgproc/resize.cpp stays at -O3: at -Os
+  #   opening a 12 MP photo (decoding and the working copy) took 21% longer.
+  # - -flto (link-time optimisation over the engine and the binding): 7.3 KB
+  #   smaller, no stage slower (within +-3%; the fh segmenter 8% faster).
+  # - emmalloc instead of dlmalloc: 2.7 KB smaller, no stage slower (+-1%).
+  # - Measured and not taken: -Oz at link (7 KB smaller, but decoding 70%
+  #   slower, PNG export 27%, segmenting 7%); -Os on the kernels (segment/,
+  #   the annealer, the growth, raster, imgproc/; about 45 KB, but 2.5-3x
+  #   slower).
   set(WT_WASM_SIZE_FILES
     src/core/exif.cpp src/core/json.cpp src/core/params.cpp
     src/threshold/anneal_options.cpp src/threshold/fixes.cpp src/threshold/report.cpp
     src/threshold/session.cpp src/abstract/report.cpp src/abstract/session.cpp
     src/vector/svg.cpp src/vector/pbm.cpp src/imgproc/overlay.cpp src/segment/metrics.cpp
     src/abstract/styles.cpp src/abstract/abstraction.cpp src/abstract/lanes.cpp
-    src/segment/cost.cpp)
+    src/segment/cost.cpp src/core/image_io.cpp src/threshold/region_graph.cpp
+    src/vector/trace.cpp src/vector/planar.cpp src/abstract/ownership.cpp src/abstract/seeds.cpp)
   set_source_files_properties(${WT_WASM_SIZE_FILES} PROPERTIES COMPILE_OPTIONS -Os)
 endif()
 
