@@ -2,8 +2,14 @@
 # api-post.js) copied to web/engine/wholetone.{js,wasm} for the page, the
 # worker and the npm package. Configured only under emcmake.
 
+# DYNAMIC_EXECUTION=0: embind builds its invokers without `new Function`, so
+# a page whose Content-Security-Policy (sent with the worker's script too)
+# allows 'wasm-unsafe-eval' but not 'unsafe-eval' can run it; and the module
+# starts sooner (node, fresh process: start-up and the registry 21-23 ms ->
+# 13-16 ms; the studio's first picture waits for it).
 set(WT_EMBIND_OPTIONS --bind -sMODULARIZE=1 -sEXPORT_NAME=createWholetone
-  -sEXPORTED_RUNTIME_METHODS=['HEAPU8'] -sFILESYSTEM=0 --post-js ${CMAKE_CURRENT_SOURCE_DIR}/api-post.js
+  -sEXPORTED_RUNTIME_METHODS=['HEAPU8'] -sFILESYSTEM=0 -sDYNAMIC_EXECUTION=0
+  --post-js ${CMAKE_CURRENT_SOURCE_DIR}/api-post.js
   --js-library ${CMAKE_CURRENT_SOURCE_DIR}/embind-overrides.js)
 
 # bindings.cpp is compiled once and linked three ways: the UMD module (node,
@@ -41,16 +47,13 @@ set_property(TARGET wholetone_wasm APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE
 # JS glue differs). Built in esm/ under the same name, so the glue's own
 # `new URL('wholetone.wasm', import.meta.url)` names a file that exists beside
 # it (bundlers resolve that reference). web/worker/load-engine.mjs imports it
-# and hands it the .wasm itself. DYNAMIC_EXECUTION=0: embind builds its
-# invokers without `new Function`, so a page whose Content-Security-Policy
-# (sent with the worker's script too) allows 'wasm-unsafe-eval' but not
-# 'unsafe-eval' can run it.
+# and hands it the .wasm itself.
 add_executable(wholetone_esm $<TARGET_OBJECTS:wt_bindings>)
 target_link_libraries(wholetone_esm PRIVATE wt_engine)
 set_target_properties(wholetone_esm PROPERTIES OUTPUT_NAME wholetone SUFFIX .mjs
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/esm)
 target_link_options(wholetone_esm PRIVATE ${WT_EMBIND_OPTIONS} ${WT_WASM_MEMORY}
-  -sEXPORT_ES6=1 -sENVIRONMENT=web,worker -sDYNAMIC_EXECUTION=0)
+  -sEXPORT_ES6=1 -sENVIRONMENT=web,worker)
 set_property(TARGET wholetone_esm APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api-post.js
   ${CMAKE_CURRENT_SOURCE_DIR}/embind-overrides.js)
 add_dependencies(wholetone_esm wholetone_wasm)
