@@ -422,9 +422,21 @@ test('abstraction mode: a reload comes back in the mode that was shown', async (
   await waitDone(page);
   await page.check('input[name=mode][value=abstract]');
   await waitRuns(page, 1);
+  // An abstraction value is saved as shown: stored when it is changed, before
+  // the run it starts has answered, and a reload brings it back. (This reload
+  // found lane workers whose loading a superseded run aborted crashing the
+  // engine worker: worker-core.js createLanePool.)
+  await page.fill('#abs-p-hops-number', '17');
+  await page.dispatchEvent('#abs-p-hops-number', 'change');
+  assert.equal(
+    await page.evaluate(() => JSON.parse(localStorage.getItem('wholetone-abstract')).values.hops),
+    17,
+  );
+  await waitRuns(page, 2);
   await page.reload();
   await page.waitForFunction(() => document.body.dataset.mode === 'abstract', null, { timeout: 30000 });
   assert.equal(await page.isChecked('input[name=mode][value=abstract]'), true);
+  assert.equal(await page.inputValue('#abs-p-hops-number'), '17');
   assert.equal(await page.isVisible('#energy-controls'), false, 'thresholding controls stay hidden');
   await waitRuns(page, 1); // the abstraction of the restored photo is drawn again
   assert.equal(await page.evaluate(() => document.getElementById('view').width), 64);

@@ -347,7 +347,7 @@ test('worker: abstraction lanes (env.lanes, lane cores) give the one-lane result
 test('worker: createLanePool starts a lane worker per lane, reuses it, and replaces a broken one', async () => {
   const { createLanePool, createLaneCore } = require(path.join(root, 'web/worker/worker-core.js'));
   const started = [];
-  let behaviour = 'lane'; // what the next lane worker does: 'lane' | 'fatal' | 'error' | 'event'
+  let behaviour = 'lane'; // what the next lane worker does: 'lane' | 'fatal' | 'error' | 'event' | 'silent'
   class LaneWorker extends EventTarget {
     constructor() {
       super();
@@ -357,9 +357,9 @@ test('worker: createLanePool starts a lane worker per lane, reuses it, and repla
     postMessage(msg) {
       const reply = (m) => setImmediate(() => this.dispatchEvent(new MessageEvent('message', { data: m })));
       setImmediate(() => {
+        if (this.behaviour === 'silent') return;
         if (this.behaviour === 'lane') createLaneCore(M, reply).handle(msg);
-        else if (this.behaviour === 'event')
-          this.dispatchEvent(Object.assign(new Event('error'), { message: 'out of memory' }));
+        else if (this.behaviour === 'event') this.fail('out of memory');
         else
           reply({
             id: msg.id,
@@ -371,6 +371,14 @@ test('worker: createLanePool starts a lane worker per lane, reuses it, and repla
     }
     terminate() {
       this.terminated = true;
+    }
+    // An uncaught error in the lane worker, as a browser fires it at the
+    // Worker object (cancelable: not cancelled, it would be reported in the
+    // engine worker's own scope as if the engine had crashed).
+    fail(message) {
+      const e = Object.assign(new Event('error', { cancelable: true }), { message });
+      this.dispatchEvent(e);
+      (this.errors ||= []).push(e);
     }
   }
   const pool = createLanePool(() => new LaneWorker(), 2);
@@ -406,12 +414,33 @@ test('worker: createLanePool starts a lane worker per lane, reuses it, and repla
     const err = await pool.run(request(0), () => {}).catch((e) => e);
     assert.equal(err.laneWorkerFailed, true, how);
     assert.equal(started[0].terminated, true);
+    if (how === 'event') assert.equal(started[0].errors[0].defaultPrevented, true, "the error is the pool's");
     behaviour = 'lane';
     const n = started.length;
     await pool.run(request(0), () => {});
     assert.equal(started.length, n + 1, `${how}: a new lane worker`);
     started.unshift(started.pop()); // the current lane 0 worker first
   }
+  // A lane worker that fails while idle (warm() started it; e.g. its
+  // scripts did not load) or after the pool stopped it (cancel(): its load
+  // aborted): the error is cancelled, and an idle one is replaced next time.
+  const idlePool = createLanePool(() => new LaneWorker(), 2);
+  const before = started.length;
+  idlePool.warm();
+  assert.equal(started.length, before + 2, 'warm starts every lane');
+  const idle = started[before];
+  idle.fail("Failed to execute 'importScripts': the script failed to load");
+  assert.equal(idle.errors[0].defaultPrevented, true);
+  assert.equal(idle.terminated, true);
+  const stopped = started[before + 1];
+  stopped.behaviour = 'silent'; // a request it never answers
+  const run1 = idlePool.run(request(1), () => {}).catch((e) => e);
+  idlePool.cancel();
+  assert.equal((await run1).superseded, true);
+  stopped.fail('NetworkError: aborted');
+  assert.equal(stopped.errors[0].defaultPrevented, true);
+  await idlePool.run(request(0), () => {});
+  assert.equal(started.length, before + 3, 'the idle lane that failed got a new worker');
   // Workers that cannot start: a failure the worker answers by growing in one lane.
   const none = createLanePool(() => {
     throw new Error('Worker is not defined');

@@ -800,6 +800,24 @@
     let laneSeq = 0;
     const laneFailure = (message) => Object.assign(new Error(message), { laneWorkerFailed: true });
     const pending = new Map(); // lane -> reject of the request it runs
+    // A lane worker's uncaught error (a script that failed to load, or was
+    // aborted because the lane was stopped while it loaded) is the pool's to
+    // handle. Not cancelled, it would be reported in this worker's own scope
+    // as if the engine had crashed, and the page would replace this worker
+    // and drop the abstraction it runs (seen after a reload in abstraction
+    // mode). A request in flight on it rejects (run's onError); an idle lane
+    // worker is dropped and started again when next asked for.
+    const start = (lane) => {
+      const w = startWorker();
+      w.addEventListener('error', (e) => {
+        if (e && e.preventDefault) e.preventDefault();
+        if (laneWorkers[lane] === w && !pending.has(lane)) {
+          w.terminate();
+          laneWorkers[lane] = undefined;
+        }
+      });
+      return w;
+    };
     return {
       count,
       // Starts the lane workers that are not running yet (they load the
@@ -808,7 +826,7 @@
         for (let lane = 0; lane < count; ++lane)
           if (!laneWorkers[lane])
             try {
-              laneWorkers[lane] = startWorker();
+              laneWorkers[lane] = start(lane);
             } catch (e) {
               return; // run() reports it when a lane is asked for
             }
@@ -828,7 +846,7 @@
         const id = ++laneSeq;
         let w;
         try {
-          w = laneWorkers[request.lane] || (laneWorkers[request.lane] = startWorker());
+          w = laneWorkers[request.lane] || (laneWorkers[request.lane] = start(request.lane));
         } catch (e) {
           return Promise.reject(laneFailure('a region-growth lane worker could not start: ' + e.message));
         }
