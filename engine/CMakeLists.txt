@@ -140,7 +140,8 @@ if(EMSCRIPTEN)
   #   graph, tracing (vector/trace.cpp, planar.cpp), the abstraction's seeds
   #   and ownership. With the above, 10.7 KB smaller; segmenting (graph
   #   included) 1-3% slower, an SVG export of a 1 MP picture 26 ms instead of
-  #   20, the abstraction unchanged. imgproc/resize.cpp stays at -O3: at -Os
+  #   20, a PNG export (which traces too) 0-10% slower, the abstraction
+  #   unchanged. imgproc/resize.cpp stays at -O3: at -Os
   #   opening a 12 MP photo (decoding and the working copy) took 21% longer.
   # - -flto (link-time optimisation over the engine and the binding): 7.3 KB
   #   smaller, no stage slower (within +-3%; the fh segmenter 8% faster).
