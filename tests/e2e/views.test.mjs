@@ -433,12 +433,23 @@ test('abstraction mode: a reload comes back in the mode that was shown', async (
     17,
   );
   await waitRuns(page, 2);
+  // Runs started after the reload: one (the saved settings, which carry the
+  // same values the mode restored, once started a second that superseded it).
+  await page.addInitScript(() => {
+    window.__abstractRunsStarted = 0;
+    document.addEventListener('DOMContentLoaded', () =>
+      new MutationObserver(() => {
+        if (document.body.dataset.abstractState === 'running') window.__abstractRunsStarted += 1;
+      }).observe(document.body, { attributes: true, attributeFilter: ['data-abstract-state'] }),
+    );
+  });
   await page.reload();
   await page.waitForFunction(() => document.body.dataset.mode === 'abstract', null, { timeout: 30000 });
   assert.equal(await page.isChecked('input[name=mode][value=abstract]'), true);
   assert.equal(await page.inputValue('#abs-p-hops-number'), '17');
   assert.equal(await page.isVisible('#energy-controls'), false, 'thresholding controls stay hidden');
   await waitRuns(page, 1); // the abstraction of the restored photo is drawn again
+  assert.equal(await page.evaluate(() => window.__abstractRunsStarted), 1, 'one run after the reload');
   assert.equal(await page.evaluate(() => document.getElementById('view').width), 64);
   await page.check('input[name=mode][value=threshold]');
   await page.reload();

@@ -461,13 +461,19 @@ export function initAbstractMode(app) {
   function getValues() {
     return Object.assign({}, values);
   }
+  // A run starts only when the values change: at start-up the saved
+  // settings set the values this mode already restored, and a second run
+  // there superseded the photo's own (its lane workers stopped mid-load).
   function setValues(next) {
+    const same = (a, b) =>
+      Object.keys(a).length === Object.keys(b).length && Object.keys(a).every((k) => a[k] === b[k]);
+    const changed = !same(values, next);
     for (const k of Object.keys(values)) delete values[k];
     Object.assign(values, next);
     for (const [name, c] of controls) c.set(name in values ? values[name] : c.spec.default);
     showStyleParams();
     saveState();
-    if (active) schedule(null);
+    if (active && changed) schedule(null);
   }
   setState('off');
   showReferenceName();
