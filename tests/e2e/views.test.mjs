@@ -237,7 +237,12 @@ test('abstraction mode: every style, palette from a reference, exports, bad refe
   const styles = await page.$$eval('#abstract-controls [data-param=style] option', (o) =>
     o.map((x) => x.value),
   );
-  assert.deepEqual(styles, ['modal', 'rdp', 'fourier', 'bw', 'palette']);
+  // (Once, in a clean-clone run, there were no options here: the page's errors say why.)
+  assert.deepEqual(
+    styles,
+    ['modal', 'rdp', 'fourier', 'bw', 'palette'],
+    `page problems: ${problems.join(' | ')}`,
+  );
   assert.equal(
     await page.getAttribute('#abstract-controls [data-param=hops] input[type=range]', 'max'),
     '255',
